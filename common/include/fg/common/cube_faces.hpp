@@ -1,0 +1,32 @@
+// The lettered cube's faces and what "face X" means as a goal (docs/ARCHITECTURE.md "Cube faces").
+//
+// Body frame of the cube: origin at its centre. Outward normals: A = -z, B = +x, C = +y, D = -x,
+// E = -y, F = +z. The letter on each face is drawn upright along the face's `up` direction.
+// Goal "face X" is the orientation in which face X points down (hand -z, away from the palm, toward the
+// camera's side of the hand) with its letter's up direction along hand +x. Face A down with up = body +x
+// is the identity orientation.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+namespace fg {
+
+struct CubeFace {
+  char letter;
+  Eigen::Vector3d normal;  // outward normal, body frame
+  Eigen::Vector3d up;      // letter's up direction, body frame (perpendicular to normal)
+};
+
+const std::array<CubeFace, 6>& cube_faces();
+// 'A'..'F' (case-insensitive) -> index 0..5, or nullopt.
+std::optional<int> cube_face_index(char letter);
+// The goal orientation for "face X" (see above).
+Eigen::Quaterniond cube_face_orientation(int index);
+// The face pointing most nearly down (hand -z) in orientation q, and its angle from straight down (rad).
+int cube_face_down(const Eigen::Quaterniond& q, double* angle_from_down = nullptr);
+
+}  // namespace fg

@@ -1,0 +1,57 @@
+// The clock master's half of lockstep (see clock.hpp): publish a tick, wait until every participant has
+// acknowledged it, learn when each next needs a tick. Used by sim_driver with --clock sim.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fg/common/bus.hpp"
+#include "fg/common/safe_subscriber.hpp"
+#include "fglcm/sim_ack_t.hpp"
+#include "fglcm/sim_clock_t.hpp"
+
+namespace fg {
+
+struct LockstepMasterOptions {
+  std::vector<int8_t> participants;  // health_t::PROC_* that must acknowledge every tick
+  double startup_timeout_s = 60.0;   // wall seconds to wait for everyone's first ack
+  double ack_timeout_s = 5.0;        // wall seconds to wait for an ack later; then the participant is dropped
+  double resend_interval_s = 0.2;    // re-publish an unanswered tick this often (a datagram can be lost)
+};
+
+class LockstepMaster {
+ public:
+  LockstepMaster(Bus& bus, LockstepMasterOptions options);
+
+  struct Result {
+    int64_t earliest_due_utime = 0;  // the earliest time any live participant next needs a tick
+    std::vector<int8_t> dropped;     // participants dropped during this tick (timed out)
+    bool stopped = false;            // shutdown was requested while waiting
+  };
+  // Publishes tick `tick` at simulated time utime (next_utime: the master's own next tick time) and waits
+  // for every live participant's acknowledgement. earliest_due_utime is min(next_utime, acks' next due).
+  Result tick(int64_t utime, int64_t tick, int64_t next_utime);
+
+  const std::vector<int8_t>& live() const { return live_; }
+  int64_t dropped_total() const { return dropped_total_; }
+  int64_t acks_rejected() const { return acks_.rejected(); }
+
+ private:
+  Bus& bus_;
+  LockstepMasterOptions options_;
+  std::vector<int8_t> live_;
+  std::map<int8_t, fglcm::sim_ack_t> last_ack_;
+  SafeSubscriber<fglcm::sim_ack_t> acks_;
+  bool started_ = false;
+  int64_t dropped_total_ = 0;
+};
+
+// Names of health_t::PROC_* values ("sim_driver", "tracker_sim", "planner", "controller", "hw_driver",
+// "tool") and back; parse throws std::invalid_argument on an unknown name.
+std::string process_name(int8_t proc);
+int8_t parse_process_name(const std::string& name);
+
+}  // namespace fg

@@ -1,0 +1,94 @@
+#include "fg/common/lockstep.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "fg/common/channels.hpp"
+#include "fg/common/log.hpp"
+#include "fg/common/shutdown.hpp"
+#include "fglcm/health_t.hpp"
+
+namespace fg {
+
+std::string process_name(int8_t proc) {
+  switch (proc) {
+    case fglcm::health_t::PROC_SIM_DRIVER: return "sim_driver";
+    case fglcm::health_t::PROC_TRACKER: return "tracker_sim";
+    case fglcm::health_t::PROC_PLANNER: return "planner";
+    case fglcm::health_t::PROC_CONTROLLER: return "controller";
+    case fglcm::health_t::PROC_HW_DRIVER: return "hw_driver";
+    case fglcm::health_t::PROC_TOOL: return "tool";
+    default: return "process#" + std::to_string(proc);
+  }
+}
+
+int8_t parse_process_name(const std::string& name) {
+  for (int8_t p = fglcm::health_t::PROC_SIM_DRIVER; p <= fglcm::health_t::PROC_TOOL; ++p) {
+    if (process_name(p) == name) return p;
+  }
+  throw std::invalid_argument("unknown process name '" + name +
+                              "' (sim_driver, tracker_sim, planner, controller, hw_driver, tool)");
+}
+
+LockstepMaster::LockstepMaster(Bus& bus, LockstepMasterOptions options)
+    : bus_(bus), options_(std::move(options)), live_(options_.participants), acks_(bus, channels::kSimAck) {
+  acks_.set_callback([this](const fglcm::sim_ack_t& a) { last_ack_[a.participant] = a; });
+}
+
+LockstepMaster::Result LockstepMaster::tick(int64_t utime, int64_t tick, int64_t next_utime) {
+  Result result;
+  fglcm::sim_clock_t msg{};
+  msg.utime = utime;
+  msg.tick = tick;
+  msg.next_utime = next_utime;
+  using SteadyClock = std::chrono::steady_clock;
+  const auto timeout = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(
+      started_ ? options_.ack_timeout_s : options_.startup_timeout_s));
+  const auto resend = std::chrono::duration_cast<SteadyClock::duration>(
+      std::chrono::duration<double>(options_.resend_interval_s));
+  const auto start = SteadyClock::now();
+  auto last_send = start;
+  bus_.publish(channels::kSimClock, msg);
+
+  auto acked = [&](int8_t p) {
+    const auto it = last_ack_.find(p);
+    return it != last_ack_.end() && it->second.tick == tick && it->second.utime == utime;
+  };
+  for (;;) {
+    const bool all = std::all_of(live_.begin(), live_.end(), acked);
+    if (all) break;
+    if (shutdown_requested()) {
+      result.stopped = true;
+      return result;
+    }
+    const auto now = SteadyClock::now();
+    if (now - start > timeout) {
+      for (auto it = live_.begin(); it != live_.end();) {
+        if (!acked(*it)) {
+          FG_LOG_ERROR("lockstep: %s did not acknowledge tick %lld (t=%.3f s) within %.1f s: dropping it",
+                       process_name(*it).c_str(), static_cast<long long>(tick), utime * 1e-6,
+                       std::chrono::duration<double>(timeout).count());
+          result.dropped.push_back(*it);
+          ++dropped_total_;
+          it = live_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      break;
+    }
+    if (now - last_send > resend) {
+      bus_.publish(channels::kSimClock, msg);
+      last_send = now;
+    }
+    bus_.wait_for(std::chrono::milliseconds(2));
+  }
+  started_ = true;
+  result.earliest_due_utime = next_utime;
+  for (int8_t p : live_) {
+    result.earliest_due_utime = std::min(result.earliest_due_utime, last_ack_[p].next_due_utime);
+  }
+  return result;
+}
+
+}  // namespace fg

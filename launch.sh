@@ -1,0 +1,173 @@
+#!/usr/bin/env bash
+# Runs the stack: installs what is missing, builds incrementally, starts every process of the stack as a
+# separate process on one LCM bus (and lcm-logger recording it), runs the task, and writes the results.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+build="${FG_BUILD_DIR:-$root/build}"
+bin="$build/bin"
+
+usage() {
+  cat <<'USAGE'
+Usage: ./launch.sh [options]
+
+Runs the finger-gaiting stack (sim_driver, tracker_sim, planner, controller, lcm-logger) as separate
+processes on one LCM bus. Default task: the lettered cube, face A to face B, in real time.
+
+Task
+  --object NAME        cube | sphere | truck | duck | bunny            (default cube)
+  --start FACE|Q       start orientation: cube face A-F or w,x,y,z      (default A)
+  --goal FACE|Q        goal orientation: cube face A-F or w,x,y,z       (default B)
+  --sequence LIST      a sequence of faces, e.g. F,A,B,C,D,E,F (overrides --goal)
+  --perturb SCHEDULE   perturbations: t:fx,fy,fz[:duration];...  (seconds, N, s)
+  --seed S             seed for the simulator's randomisation       (default 1)
+Running
+  --clock real|sim     real time (default) or lockstep simulated time (faster, deterministic)
+  --driver sim|hw      simulated hand (default) or the Dynamixel driver (see docs/hw_driver.md)
+  --port DEV           serial port for --driver hw                  (default /dev/ttyUSB0)
+  --out DIR            output folder (default runs/<date>-<object>)
+  --lcm-url URL        LCM bus (default: $LCM_DEFAULT_URL or udpm ttl=0 on this host)
+  --duration S         stop after S seconds of wall time (default: until the task ends, 600 s cap)
+  --no-build           skip the dependency check and build
+  -h, --help           this text
+
+Output: <out>/summary.json, <out>/run.lcmlog (replay: lcm-logplayer <out>/run.lcmlog), plots, frames,
+and one log file per process. Ctrl-C stops every process cleanly and still writes the results.
+Monitoring: scripts/lcm_spy.sh (lcm-spy with every project type).
+USAGE
+}
+
+object=cube start=A goal=B sequence="" perturb="" seed=1 clock=real driver=sim port=/dev/ttyUSB0
+out="" lcm_url="" duration="" do_build=1
+need() { [ $# -ge 2 ] || { echo "launch.sh: $1 needs a value (see --help)" >&2; exit 2; }; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -h|--help) usage; exit 0 ;;
+    --object) need "$@"; object="$2"; shift 2 ;;
+    --start) need "$@"; start="$2"; shift 2 ;;
+    --goal) need "$@"; goal="$2"; shift 2 ;;
+    --sequence) need "$@"; sequence="$2"; shift 2 ;;
+    --perturb) need "$@"; perturb="$2"; shift 2 ;;
+    --seed) need "$@"; seed="$2"; shift 2 ;;
+    --clock) need "$@"; clock="$2"; shift 2 ;;
+    --driver) need "$@"; driver="$2"; shift 2 ;;
+    --port) need "$@"; port="$2"; shift 2 ;;
+    --out) need "$@"; out="$2"; shift 2 ;;
+    --lcm-url) need "$@"; lcm_url="$2"; shift 2 ;;
+    --duration) need "$@"; duration="$2"; shift 2 ;;
+    --no-build) do_build=0; shift ;;
+    *) echo "launch.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+case "$object" in cube|sphere|truck|duck|bunny) ;; *) echo "launch.sh: unknown object '$object'" >&2; exit 2 ;; esac
+case "$clock" in real|sim) ;; *) echo "launch.sh: --clock must be real or sim" >&2; exit 2 ;; esac
+case "$driver" in sim|hw) ;; *) echo "launch.sh: --driver must be sim or hw" >&2; exit 2 ;; esac
+[[ "$seed" =~ ^[0-9]+$ ]] || { echo "launch.sh: --seed must be a non-negative integer" >&2; exit 2; }
+if [ -n "$duration" ] && ! [[ "$duration" =~ ^[0-9]+([.][0-9]+)?$ ]]; then
+  echo "launch.sh: --duration must be a number of seconds" >&2; exit 2
+fi
+if [ "$driver" = hw ] && [ "$clock" = sim ]; then
+  echo "launch.sh: --driver hw runs in real time only (--clock real)" >&2; exit 2
+fi
+
+if [ "$do_build" -eq 1 ]; then "$root/scripts/build.sh"; fi
+"$root/scripts/net_setup.sh" || true
+
+[ -n "$out" ] || out="$root/runs/$(date -u +%Y%m%d-%H%M%S)-$object"
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"
+[ -n "$lcm_url" ] || lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"
+export LCM_DEFAULT_URL="$lcm_url"
+echo "[launch] object=$object start=$start goal=${sequence:-$goal} clock=$clock driver=$driver seed=$seed"
+echo "[launch] output: $out"
+echo "[launch] bus: $lcm_url"
+
+pids=()
+names=()
+start_proc() {  # name, then the command
+  local name="$1"; shift
+  "$@" >"$out/$name.log" 2>&1 &
+  pids+=($!)
+  names+=("$name")
+  echo "[launch] started $name (pid $!): $*" | sed "s|$root/||g"
+}
+stop_all() {
+  for i in "${!pids[@]}"; do kill -INT "${pids[$i]}" 2>/dev/null || true; done
+  local t=0
+  while [ $t -lt 50 ]; do
+    local alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1; t=$((t + 1))
+  done
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+interrupted=0
+trap 'interrupted=1' INT TERM
+
+if command -v lcm-logger >/dev/null 2>&1; then
+  start_proc lcm-logger lcm-logger --lcm-url="$lcm_url" --quiet --flush-interval=200 --force "$out/run.lcmlog"
+else
+  echo "[launch] WARNING: lcm-logger not found: this run is not recorded" >&2
+fi
+
+missing=()
+[ -x "$bin/planner" ] && start_proc planner "$bin/planner" --lcm-url "$lcm_url" || missing+=(planner)
+if [ "$driver" = sim ]; then
+  [ -x "$bin/sim_driver" ] && start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock "$clock" \
+    --object "$object" --seed "$seed" || missing+=(sim_driver)
+  [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
+    --object "$object" --seed "$seed" || missing+=(tracker_sim)
+else
+  [ -x "$bin/hw_driver" ] && start_proc hw_driver "$bin/hw_driver" --lcm-url "$lcm_url" --port "$port" || missing+=(hw_driver)
+fi
+controller_pid=""
+if [ -x "$bin/controller" ]; then
+  goal_args=(--goal "$goal")
+  [ -n "$sequence" ] && goal_args=(--sequence "$sequence")
+  start_proc controller "$bin/controller" --lcm-url "$lcm_url" --clock "$clock" --object "$object" \
+    --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out" ${perturb:+--perturb "$perturb"}
+  controller_pid="${pids[-1]}"
+else
+  missing+=(controller)
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "[launch] not built yet, so not running: ${missing[*]}"
+fi
+
+limit="${duration:-600}"
+t0=$(date +%s.%N)
+while [ $interrupted -eq 0 ]; do
+  now=$(date +%s.%N)
+  if awk -v a="$now" -v b="$t0" -v l="$limit" 'BEGIN{exit !(a-b>=l)}'; then
+    echo "[launch] time limit of ${limit} s reached"; break
+  fi
+  if [ -n "$controller_pid" ] && ! kill -0 "$controller_pid" 2>/dev/null; then
+    echo "[launch] controller finished"; break
+  fi
+  if [ -z "$controller_pid" ] && [ -z "$duration" ]; then
+    echo "[launch] no controller in this build: running the other processes for 10 s"
+    limit=10; duration=10
+  fi
+  # Progress: the controller prints one progress line per second to its log; show the newest.
+  if [ -n "$controller_pid" ] && [ -f "$out/controller.log" ]; then
+    line=$(grep -a 'progress' "$out/controller.log" | tail -n 1 || true)
+    [ -n "$line" ] && echo "[launch] ${line#*progress }"
+  fi
+  sleep 1
+done
+[ $interrupted -eq 1 ] && echo "[launch] interrupted: stopping every process"
+stop_all
+
+for i in "${!names[@]}"; do
+  echo "[launch] ${names[$i]} log: $out/${names[$i]}.log" | sed "s|$root/||g"
+done
+if [ -f "$out/summary.json" ]; then
+  echo "[launch] summary ($out/summary.json):"
+  cat "$out/summary.json"
+  if grep -q '"success": *true' "$out/summary.json"; then exit 0; fi
+  exit 1
+fi
+echo "[launch] no summary.json was written (the controller is part of a later step)"
+[ ${#missing[@]} -eq 0 ] || exit 0
+exit 1

@@ -1,0 +1,13 @@
+# Fails unless the lcm-spy types jar holds a class for every .lcm type.
+execute_process(COMMAND ${JAR} tf ${TYPES_JAR} OUTPUT_VARIABLE listing RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cannot list ${TYPES_JAR}")
+endif()
+foreach(t IN LISTS TYPES)
+  string(FIND "${listing}" "fglcm/${t}.class" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "types jar lacks fglcm/${t}.class")
+  endif()
+endforeach()
+list(LENGTH TYPES n)
+message(STATUS "types jar holds all ${n} types")

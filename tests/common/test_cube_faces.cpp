@@ -1,0 +1,38 @@
+// The cube face table: goal "face X" puts face X down with its letter's up along hand +x.
+#include <gtest/gtest.h>
+
+#include "fg/common/cube_faces.hpp"
+
+namespace {
+
+TEST(CubeFaces, EachGoalPutsItsFaceDown) {
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Quaterniond q = fg::cube_face_orientation(i);
+    const auto& f = fg::cube_faces()[static_cast<size_t>(i)];
+    EXPECT_TRUE((q * f.normal).isApprox(Eigen::Vector3d(0, 0, -1), 1e-12)) << f.letter;
+    EXPECT_TRUE((q * f.up).isApprox(Eigen::Vector3d(1, 0, 0), 1e-12)) << f.letter;
+    double angle = 1.0;
+    EXPECT_EQ(fg::cube_face_down(q, &angle), i);
+    EXPECT_NEAR(angle, 0.0, 1e-6);
+    EXPECT_NEAR(f.normal.dot(f.up), 0.0, 1e-12);
+  }
+}
+
+TEST(CubeFaces, FaceAIsTheIdentityAndLettersParse) {
+  EXPECT_NEAR(fg::cube_face_orientation(0).angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-12);
+  EXPECT_EQ(fg::cube_face_index('b').value(), 1);
+  EXPECT_EQ(fg::cube_face_index('F').value(), 5);
+  EXPECT_FALSE(fg::cube_face_index('G').has_value());
+  EXPECT_THROW(fg::cube_face_orientation(6), std::out_of_range);
+}
+
+TEST(CubeFaces, FaceGoalsAreNinetyOrOneEightyDegreesApart) {
+  for (int i = 0; i < 6; ++i) {
+    for (int j = i + 1; j < 6; ++j) {
+      const double a = fg::cube_face_orientation(i).angularDistance(fg::cube_face_orientation(j));
+      EXPECT_GT(a, 1.5) << i << " " << j;
+    }
+  }
+}
+
+}  // namespace
