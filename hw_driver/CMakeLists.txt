@@ -1,0 +1,34 @@
+# hw_driver: the Dynamixel Protocol 2.0 hand driver (drop-in replacement for sim_driver on the real
+# Model Q), its virtual servo bus for tests, and the bench command.
+
+# fg_dxl: the protocol itself, pure (no I/O): framing, CRC, stuffing, parser, status, control table, units.
+add_library(fg_dxl STATIC
+  src/crc.cpp
+  src/packet.cpp
+  src/parser.cpp
+  src/status.cpp
+  src/control_table.cpp
+  src/units.cpp
+)
+add_library(fg::dxl ALIAS fg_dxl)
+target_include_directories(fg_dxl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# fg_dxl_virtual: simulated XM430 servos on a pseudo-terminal, with a pluggable plant (ServoPlant).
+add_library(fg_dxl_virtual STATIC
+  src/servo_plant.cpp
+  src/virtual_servo.cpp
+  src/virtual_servo_bus.cpp
+)
+add_library(fg::dxl_virtual ALIAS fg_dxl_virtual)
+target_link_libraries(fg_dxl_virtual PUBLIC fg_dxl Threads::Threads)
+
+# fg_hw_driver: serial port, configuration, the hand bus (4 servos) and the driver's state machine.
+add_library(fg_hw_driver STATIC
+  src/serial_port.cpp
+  src/config.cpp
+  src/hand_bus.cpp
+  src/driver_core.cpp
+)
+add_library(fg::hw_driver ALIAS fg_hw_driver)
+target_link_libraries(fg_hw_driver PUBLIC fg_dxl nlohmann_json::nlohmann_json)
+target_compile_definitions(fg_hw_driver PUBLIC FG_HW_DRIVER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
