@@ -1,0 +1,31 @@
+# tracker_sim: synthetic D415 camera and render-and-compare 6D pose tracker (issue 6).
+# Library fg_tracker is pure (no transport); tracker_eval measures it; tracker_sim is the LCM process.
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
+if(NOT OpenCV_FOUND)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+endif()
+if(NOT TARGET assimp::assimp)
+  find_package(assimp REQUIRED)
+endif()
+if(NOT TARGET CLI11::CLI11)
+  find_package(CLI11 REQUIRED)
+endif()
+
+add_library(fg_tracker STATIC
+  src/camera.cpp
+  src/eval_scene.cpp
+  src/mesh.cpp
+  src/objects.cpp
+  src/rasterizer.cpp
+  src/synthetic_camera.cpp
+  src/tracker.cpp
+)
+add_library(fg::tracker ALIAS fg_tracker)
+target_include_directories(fg_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(fg_tracker PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE assimp::assimp)
+target_compile_features(fg_tracker PUBLIC cxx_std_17)
+
+add_executable(tracker_eval apps/tracker_eval_main.cpp)
+target_link_libraries(tracker_eval PRIVATE fg_tracker CLI11::CLI11)

@@ -1,0 +1,144 @@
+// Render-and-compare 6D pose tracker (se(3)-TrackNet's scheme without the network): each frame the object mesh
+// is rendered at the predicted pose (the tracker's own previous estimate, constant-velocity extrapolated), the
+// visible model surface is sampled, and a Gauss-Newton solve aligns it to the observed depth (projective
+// point-to-plane) and colour (photometric, with a gain/bias for unknown exposure). Occluders are gated out (an
+// observation in front of the model is a finger, not a residual), residuals go through a Huber kernel.
+//
+// Hand-written rather than cv::rgbd::ICPOdometry or cv::ppf_match_3d::ICP: those take 3-34 ms per frame, fail
+// most frames with finger occlusion at their defaults, and are depth-only, so a sphere's rotation and the
+// sliding of a two-face view along its edge stay invisible (REFERENCE §5). The colour term fixes both.
+#pragma once
+
+#include "fg/tracker_sim/camera.hpp"
+#include "fg/tracker_sim/mesh.hpp"
+#include "fg/tracker_sim/rasterizer.hpp"
+#include "fg/tracker_sim/synthetic_camera.hpp"
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace fg::tracker_sim {
+
+// Same codes as object_pose_t::STATE_*.
+enum class TrackState : int8_t { kInitializing = 0, kTracking = 1, kLost = 2, kReinit = 3 };
+const char* to_string(TrackState s);
+
+struct TrackerConfig {
+  int max_model_points = 900;        // visible model pixels sampled per frame
+  int iterations = 6;                // Gauss-Newton iterations per tracking frame
+  int reinit_iterations = 14;        // per re-initialisation hypothesis
+  int reinit_hypotheses_per_frame = 6;
+  double occlusion_gate_m = 0.004;   // observed this much in front of the model: an occluder
+  double background_gate_m = 0.012;  // observed this much behind the model: not the object
+  double reinit_gate_m = 0.03;       // wider gates for the first re-initialisation iterations
+  double huber_depth_m = 0.0015;     // Huber kernel width on point-to-plane residuals
+  double depth_sigma_m = 0.001;      // depth residual scale for weighting
+  double colour_sigma = 30.0;        // photometric residual scale, 8-bit levels
+  double huber_colour = 15.0;        // Huber kernel width, levels
+  double blur_sigma_px = 1.2;        // Gaussian blur of the observed grey image before gradients, px
+  double ambient = 0.45;             // assumed ring-light shading (the camera's model)
+  double diffuse = 0.55;
+  double damping = 1e-6;             // Levenberg damping relative to the Hessian diagonal
+  int roi_margin_px = 18;            // read-out margin around the predicted object, px
+  double inlier_m = 0.003;           // |point-to-plane| below this counts as support
+  int min_inliers = 50;
+  double lost_quality = 0.35;        // below: a bad frame
+  int lost_after_bad_frames = 4;     // consecutive bad frames before the track is lost
+  double reinit_quality = 0.6;       // a re-initialisation hypothesis must reach this ...
+  int reinit_good_frames = 3;        // ... on this many consecutive frames
+  double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
+  double max_step_deg = 12.0;
+  double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
+};
+
+struct TrackResult {
+  TrackState state = TrackState::kInitializing;
+  Eigen::Isometry3d pose_H = Eigen::Isometry3d::Identity();  // estimate (last good one when lost)
+  double quality = 0;        // 0..1
+  double residual_mm = 0;    // robust RMS point-to-plane residual of the inliers, mm
+  int n_inliers = 0;
+  int n_samples = 0;         // model points sampled
+  int n_occluded = 0;        // samples hidden by something in front
+  double colour_ncc = 0;     // normalised cross-correlation of model and observed grey
+  bool accepted = false;     // this frame's registration updated the estimate
+};
+
+class PoseTracker {
+ public:
+  PoseTracker(ObjectMesh mesh, const PinholeCamera& cam, const Eigen::Isometry3d& T_H_C, TrackerConfig cfg = {});
+
+  // Starts (or restarts) from a prior pose of the object in H (e.g. the nominal grasp): the first frames run the
+  // re-initialisation search around it. Throws std::invalid_argument on a non-rigid pose.
+  void initialize(const Eigen::Isometry3d& prior_pose_H);
+
+  // Pixels the tracker wants read out from the next frame (around its prediction; the whole image while
+  // searching or before initialisation).
+  [[nodiscard]] cv::Rect requested_roi() const;
+
+  // Processes one frame. Pixels outside frame.roi are treated as no data.
+  TrackResult update(const RgbdFrame& frame);
+
+  [[nodiscard]] TrackState state() const { return state_; }
+  [[nodiscard]] const TrackerConfig& config() const { return cfg_; }
+  [[nodiscard]] const ObjectMesh& mesh() const { return mesh_; }
+
+ private:
+  struct Sample {
+    Eigen::Vector3f p_O;  // model point, object frame
+    Eigen::Vector3f n_O;  // model normal, object frame
+    Eigen::Vector3f colour;  // predicted B, G, R levels (albedo x assumed shading), 0..255
+    float colour_weight;     // photometric weight: fades out toward grazing views
+  };
+  struct Registration {
+    Eigen::Isometry3d T_C_O = Eigen::Isometry3d::Identity();
+    double quality = 0;
+    double residual_mm = 0;
+    int n_inliers = 0;
+    int n_samples = 0;
+    int n_occluded = 0;
+    double ncc = 0;
+  };
+  struct Stats;
+
+  void prepare_observation(const RgbdFrame& frame);
+  void sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& read_roi);
+  Registration register_pose(const Eigen::Isometry3d& T_C_O_start, int iterations, bool wide, const RgbdFrame& frame);
+  void accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, double bg_gate, bool use_colour,
+                  const RgbdFrame& frame, Stats& st) const;
+  void build_hypotheses();
+  TrackResult make_result(const Registration& r, bool accepted) const;
+
+  ObjectMesh mesh_;
+  PinholeCamera cam_;
+  Eigen::Isometry3d T_H_C_;
+  Eigen::Isometry3d T_C_H_;
+  TrackerConfig cfg_;
+  double radius_;
+
+  TrackState state_ = TrackState::kInitializing;
+  bool initialized_ = false;
+  Eigen::Isometry3d estimate_C_ = Eigen::Isometry3d::Identity();  // last accepted, camera frame
+  Eigen::Isometry3d velocity_C_ = Eigen::Isometry3d::Identity();  // last inter-frame motion (left delta)
+  int bad_frames_ = 0;
+  int good_reinit_frames_ = 0;
+  Eigen::Isometry3d anchor_C_ = Eigen::Isometry3d::Identity();     // re-initialisation centre
+  Eigen::Isometry3d candidate_C_ = Eigen::Isometry3d::Identity();  // best hypothesis so far
+  bool have_candidate_ = false;
+  std::vector<Eigen::Matrix3d> hypotheses_;
+  size_t next_hypothesis_ = 0;
+
+  ZBuffer zbuf_;
+  std::vector<Eigen::Vector3f> verts_C_;
+  std::vector<Sample> samples_;
+  cv::Rect obs_roi_;   // region of the observed grey/gradient images (full-image coordinates)
+  cv::Mat3f image_;    // blurred B, G, R, obs_roi_ sized (all three channels: hue-only textures have no luma)
+  cv::Mat3f grad_x_;   // d image / du, levels per px
+  cv::Mat3f grad_y_;
+  Eigen::Vector3d gain_ = Eigen::Vector3d::Ones();  // observed = gain * predicted + bias, per channel
+  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace fg::tracker_sim

@@ -1,0 +1,469 @@
+// Render-and-compare pose tracker (see tracker.hpp).
+#include "fg/tracker_sim/tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace fg::tracker_sim {
+
+const char* to_string(TrackState s) {
+  switch (s) {
+    case TrackState::kInitializing: return "INITIALIZING";
+    case TrackState::kTracking: return "TRACKING";
+    case TrackState::kLost: return "LOST";
+    case TrackState::kReinit: return "REINIT";
+  }
+  return "?";
+}
+
+namespace {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+bool is_rigid(const Eigen::Isometry3d& T) {
+  if (!T.matrix().allFinite()) return false;
+  const Eigen::Matrix3d R = T.linear();
+  return (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0;
+}
+
+// Left-multiplied update exp(xi) * T with xi = (omega, v) in the camera frame.
+Eigen::Isometry3d apply_update(const Vector6d& xi, const Eigen::Isometry3d& T) {
+  const Eigen::Vector3d w = xi.head<3>();
+  const double angle = w.norm();
+  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+  if (angle > 1e-12) D.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+  D.translation() = xi.tail<3>();
+  Eigen::Isometry3d out = D * T;
+  // Re-orthonormalise so rounding never accumulates.
+  out.linear() = Eigen::Quaterniond(out.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
+// J = [p x d, d]: the derivative of d . (exp(xi) p) for a left-multiplied twist xi = (omega, v). Written out
+// because GCC 12 flags Eigen's vectorised float cross product with a false -Warray-bounds.
+inline void twist_row(const Eigen::Vector3f& p, const Eigen::Vector3f& d, Eigen::Matrix<float, 6, 1>& J) {
+  J[0] = p.y() * d.z() - p.z() * d.y();
+  J[1] = p.z() * d.x() - p.x() * d.z();
+  J[2] = p.x() * d.y() - p.y() * d.x();
+  J[3] = d.x();
+  J[4] = d.y();
+  J[5] = d.z();
+}
+
+inline Eigen::Vector3f bilinear(const cv::Mat3f& m, float x, float y) {
+  const int x0 = static_cast<int>(x);
+  const int y0 = static_cast<int>(y);
+  const float fx = x - static_cast<float>(x0);
+  const float fy = y - static_cast<float>(y0);
+  const float* r0 = m.ptr<float>(y0) + 3 * x0;
+  const float* r1 = m.ptr<float>(y0 + 1) + 3 * x0;
+  const float w00 = (1 - fx) * (1 - fy);
+  const float w01 = fx * (1 - fy);
+  const float w10 = (1 - fx) * fy;
+  const float w11 = fx * fy;
+  return {r0[0] * w00 + r0[3] * w01 + r1[0] * w10 + r1[3] * w11, r0[1] * w00 + r0[4] * w01 + r1[1] * w10 + r1[4] * w11,
+          r0[2] * w00 + r0[5] * w01 + r1[2] * w10 + r1[5] * w11};
+}
+
+double rotation_angle(const Eigen::Matrix3d& R) {
+  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
+}
+
+}  // namespace
+
+struct PoseTracker::Stats {
+  Matrix6d H = Matrix6d::Zero();
+  Vector6d g = Vector6d::Zero();
+  int inliers = 0;
+  int outliers = 0;  // valid, not gated, |r| above the inlier threshold
+  int misses = 0;    // observation far behind the model (model predicts object where there is none)
+  int occluded = 0;
+  int holes = 0;
+  int outside = 0;
+  double sum_r2 = 0;
+  // Colour statistics over inliers, per channel: predicted m and observed I.
+  double sw = 0;
+  Eigen::Vector3d sm = Eigen::Vector3d::Zero(), si = Eigen::Vector3d::Zero(), smm = Eigen::Vector3d::Zero(),
+                  sii = Eigen::Vector3d::Zero(), smi = Eigen::Vector3d::Zero();
+};
+
+PoseTracker::PoseTracker(ObjectMesh mesh, const PinholeCamera& cam, const Eigen::Isometry3d& T_H_C, TrackerConfig cfg)
+    : mesh_(std::move(mesh)), cam_(cam), T_H_C_(T_H_C), T_C_H_(T_H_C.inverse()), cfg_(cfg) {
+  validate_mesh(mesh_);
+  if (!is_rigid(T_H_C)) throw std::invalid_argument("tracker: camera pose is not a rigid transform");
+  if (cfg_.max_model_points < 50 || cfg_.iterations < 1 || cfg_.reinit_iterations < 2)
+    throw std::invalid_argument("tracker: max_model_points >= 50 and iterations >= 1 required");
+  radius_ = mesh_.bounding_radius();
+  build_hypotheses();
+}
+
+void PoseTracker::build_hypotheses() {
+  hypotheses_.clear();
+  hypotheses_.push_back(Eigen::Matrix3d::Identity());
+  const double angles[] = {30, -30, 60, -60, 90, -90, 180};
+  for (double a : angles) {
+    for (int axis = 0; axis < 3; ++axis) {
+      hypotheses_.push_back(Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix());
+    }
+  }
+}
+
+void PoseTracker::initialize(const Eigen::Isometry3d& prior_pose_H) {
+  if (!is_rigid(prior_pose_H)) throw std::invalid_argument("tracker: prior pose is not a rigid transform");
+  anchor_C_ = T_C_H_ * prior_pose_H;
+  estimate_C_ = anchor_C_;
+  velocity_C_ = Eigen::Isometry3d::Identity();
+  state_ = TrackState::kInitializing;
+  initialized_ = true;
+  have_candidate_ = false;
+  next_hypothesis_ = 0;
+  good_reinit_frames_ = 0;
+  bad_frames_ = 0;
+}
+
+cv::Rect PoseTracker::requested_roi() const {
+  if (!initialized_) return cam_.full();
+  if (state_ == TrackState::kTracking) {
+    const Eigen::Isometry3d pred = velocity_C_ * estimate_C_;
+    return sphere_roi(cam_, pred.translation(), radius_, cfg_.roi_margin_px);
+  }
+  // Searching: a generous window around where the object was last seen.
+  const cv::Rect r = sphere_roi(cam_, anchor_C_.translation(), 2.5 * radius_, cfg_.roi_margin_px);
+  return r.empty() ? cam_.full() : r;
+}
+
+void PoseTracker::prepare_observation(const RgbdFrame& frame) {
+  obs_roi_ = frame.roi & cam_.full();
+  if (obs_roi_.width < 4 || obs_roi_.height < 4) {
+    obs_roi_ = cv::Rect();
+    return;
+  }
+  frame.colour(obs_roi_).convertTo(image_, CV_32F);
+  cv::GaussianBlur(image_, image_, cv::Size(0, 0), cfg_.blur_sigma_px, cfg_.blur_sigma_px, cv::BORDER_REPLICATE);
+  cv::Sobel(image_, grad_x_, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(image_, grad_y_, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
+}
+
+void PoseTracker::sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& read_roi) {
+  samples_.clear();
+  const cv::Rect roi = sphere_roi(cam_, T_C_O.translation(), radius_, 1) & read_roi;
+  zbuf_.reset(cam_, roi);
+  if (roi.area() <= 0) return;
+  const Eigen::Isometry3f T = T_C_O.cast<float>();
+  verts_C_.resize(mesh_.vertices.size());
+  for (size_t i = 0; i < mesh_.vertices.size(); ++i) verts_C_[i] = T * mesh_.vertices[i];
+  zbuf_.draw(verts_C_, mesh_.triangles, 0, mesh_.closed);
+  int visible = 0;
+  for (int y = roi.y; y < roi.y + roi.height; ++y) {
+    const int* row = zbuf_.id().ptr<int>(y);
+    for (int x = roi.x; x < roi.x + roi.width; ++x) visible += row[x] >= 0 ? 1 : 0;
+  }
+  if (visible == 0) return;
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(visible) /
+                                                                      cfg_.max_model_points))));
+  const Eigen::Matrix3f R = T.linear();
+  const auto amb = static_cast<float>(cfg_.ambient);
+  const auto dif = static_cast<float>(cfg_.diffuse);
+  for (int y = roi.y + stride / 2; y < roi.y + roi.height; y += stride) {
+    const int* row = zbuf_.id().ptr<int>(y);
+    for (int x = roi.x + stride / 2; x < roi.x + roi.width; x += stride) {
+      const int id = row[x];
+      if (id < 0) continue;
+      const int tri = id & kTriangleMask;
+      const Eigen::Vector3i& t = mesh_.triangles[static_cast<size_t>(tri)];
+      const Eigen::Vector3f b =
+          pixel_barycentric(cam_, static_cast<float>(x), static_cast<float>(y), verts_C_[static_cast<size_t>(t[0])],
+                            verts_C_[static_cast<size_t>(t[1])], verts_C_[static_cast<size_t>(t[2])]);
+      Sample s;
+      s.p_O = b[0] * mesh_.vertices[static_cast<size_t>(t[0])] + b[1] * mesh_.vertices[static_cast<size_t>(t[1])] +
+              b[2] * mesh_.vertices[static_cast<size_t>(t[2])];
+      s.n_O = (b[0] * mesh_.normals[static_cast<size_t>(t[0])] + b[1] * mesh_.normals[static_cast<size_t>(t[1])] +
+               b[2] * mesh_.normals[static_cast<size_t>(t[2])])
+                  .normalized();
+      const Eigen::Vector3f ray = (T * s.p_O).normalized();
+      float cosv = (R * s.n_O).dot(ray);
+      if (cosv > 0) {  // a visible surface faces the camera: fix normals a file got inverted
+        s.n_O = -s.n_O;
+      } else {
+        cosv = -cosv;
+      }
+      const Eigen::Vector3f albedo = mesh_.albedo(tri, b[0], b[1], b[2]);
+      const float shade = 255.0F * (amb + dif * cosv);
+      s.colour = Eigen::Vector3f(albedo[2], albedo[1], albedo[0]) * shade;
+      // Grazing views: texture foreshortened and shading least certain.
+      s.colour_weight = std::clamp((cosv - 0.25F) / 0.4F, 0.0F, 1.0F);
+      samples_.push_back(s);
+    }
+  }
+}
+
+void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, double bg_gate, bool use_colour,
+                             const RgbdFrame& frame, Stats& st) const {
+  const Eigen::Matrix3f R = T_C_O.linear().cast<float>();
+  const Eigen::Vector3f t = T_C_O.translation().cast<float>();
+  const auto fx = static_cast<float>(cam_.fx);
+  const auto fy = static_cast<float>(cam_.fy);
+  const auto cx = static_cast<float>(cam_.cx);
+  const auto cy = static_cast<float>(cam_.cy);
+  const int rx0 = obs_roi_.x;
+  const int ry0 = obs_roi_.y;
+  const int rx1 = obs_roi_.x + obs_roi_.width;
+  const int ry1 = obs_roi_.y + obs_roi_.height;
+  const auto huber_d = static_cast<float>(cfg_.huber_depth_m);
+  const auto huber_c = static_cast<float>(cfg_.huber_colour);
+  const float wd = static_cast<float>(1.0 / (cfg_.depth_sigma_m * cfg_.depth_sigma_m));
+  const float wc = static_cast<float>(1.0 / (cfg_.colour_sigma * cfg_.colour_sigma));
+  const auto inlier = static_cast<float>(cfg_.inlier_m);
+  const Eigen::Vector3f a = gain_.cast<float>();
+  const Eigen::Vector3f b = bias_.cast<float>();
+  // Accumulate in float 6x6 blocks per point; sum in double for stability.
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const Sample& s : samples_) {
+    const Eigen::Vector3f p = R * s.p_O + t;
+    const Eigen::Vector3f n = R * s.n_O;
+    if (n.dot(p) >= 0 || p.z() < 0.05F) continue;  // turned away from the camera
+    const float iz = 1.0F / p.z();
+    const float u = fx * p.x() * iz + cx;
+    const float v = fy * p.y() * iz + cy;
+    const int ui = static_cast<int>(std::lround(u));
+    const int vi = static_cast<int>(std::lround(v));
+    if (ui < rx0 || ui >= rx1 || vi < ry0 || vi >= ry1) {
+      ++st.outside;
+      continue;
+    }
+    const uint16_t d = frame.depth_mm(vi, ui);
+    if (d == 0) {
+      ++st.holes;
+      continue;
+    }
+    const float z_obs = static_cast<float>(d) * 0.001F;
+    const float dz = z_obs - p.z();
+    if (dz < -occ_gate) {
+      ++st.occluded;
+      continue;
+    }
+    if (dz > bg_gate) {
+      ++st.misses;
+      continue;
+    }
+    const Eigen::Vector3f q(z_obs * (static_cast<float>(ui) - cx) / fx, z_obs * (static_cast<float>(vi) - cy) / fy,
+                            z_obs);
+    const float r = n.dot(p - q);
+    const float ar = std::abs(r);
+    if (ar < inlier) {
+      ++st.inliers;
+      st.sum_r2 += static_cast<double>(r) * r;
+    } else {
+      ++st.outliers;
+    }
+    const float w = (ar < huber_d ? 1.0F : huber_d / ar) * wd;
+    Eigen::Matrix<float, 6, 1> J;
+    twist_row(p, n, J);
+    H.noalias() += (J * (w * J.transpose())).cast<double>();
+    g.noalias() += (J * (w * r)).cast<double>();
+
+    // Photometric term at the exact projection (bilinear), only where depth confirmed the object.
+    const float lx = u - static_cast<float>(rx0);
+    const float ly = v - static_cast<float>(ry0);
+    if (ar >= inlier || lx < 0 || ly < 0 || lx >= static_cast<float>(obs_roi_.width - 1) ||
+        ly >= static_cast<float>(obs_roi_.height - 1))
+      continue;
+    const Eigen::Vector3f I = bilinear(image_, lx, ly);
+    const Eigen::Vector3d md = s.colour.cast<double>();
+    const Eigen::Vector3d id = I.cast<double>();
+    st.sw += 1;
+    st.sm += md;
+    st.si += id;
+    st.smm += md.cwiseProduct(md);
+    st.sii += id.cwiseProduct(id);
+    st.smi += md.cwiseProduct(id);
+    if (!use_colour || s.colour_weight <= 0) continue;
+    const Eigen::Vector3f gx = bilinear(grad_x_, lx, ly);
+    const Eigen::Vector3f gy = bilinear(grad_y_, lx, ly);
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3f G(gx[c] * fx * iz, gy[c] * fy * iz, -(gx[c] * fx * p.x() + gy[c] * fy * p.y()) * iz * iz);
+      const float rc = I[c] - (a[c] * s.colour[c] + b[c]);
+      const float arc = std::abs(rc);
+      const float w2 = (arc < huber_c ? 1.0F : huber_c / arc) * wc * s.colour_weight;
+      twist_row(p, G, J);
+      H.noalias() += (J * (w2 * J.transpose())).cast<double>();
+      g.noalias() += (J * (w2 * rc)).cast<double>();
+    }
+  }
+  st.H += H;
+  st.g += g;
+}
+
+PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& start, int iterations, bool wide,
+                                                     const RgbdFrame& frame) {
+  Registration out;
+  Eigen::Isometry3d T = start;
+  sample_model(T, obs_roi_);
+  const int depth_only = wide ? iterations / 2 : 0;
+  gain_ = Eigen::Vector3d::Ones();
+  bias_ = Eigen::Vector3d::Zero();
+  Stats st;
+  for (int it = 0; it <= iterations; ++it) {
+    if (wide && it == depth_only) sample_model(T, obs_roi_);  // the visible surface changed after a big move
+    const bool coarse = it < depth_only;
+    st = Stats();
+    const double occ = coarse ? cfg_.reinit_gate_m : cfg_.occlusion_gate_m;
+    const double bg = coarse ? cfg_.reinit_gate_m : cfg_.background_gate_m;
+    accumulate(T, occ, bg, !coarse && it < iterations, frame, st);
+    // Exposure: observed grey = gain * predicted + bias over the depth inliers.
+    if (st.sw > 20) {
+      for (int c = 0; c < 3; ++c) {
+        const double mm = st.sm[c] / st.sw;
+        const double mi = st.si[c] / st.sw;
+        const double var_m = st.smm[c] / st.sw - mm * mm;
+        const double cov = st.smi[c] / st.sw - mm * mi;
+        double a = var_m > 25.0 ? cov / var_m : (mm > 1 ? mi / mm : 1.0);
+        a = std::clamp(a, 0.5, 2.0);
+        gain_[c] = a;
+        bias_[c] = std::clamp(mi - a * mm, -80.0, 80.0);
+      }
+    }
+    if (it == iterations) break;  // final pass only measures
+    if (st.inliers + st.outliers < 12) break;
+    Matrix6d H = st.H;
+    const double lambda = cfg_.damping * H.diagonal().maxCoeff() + 1e-9;
+    H.diagonal().array() += lambda;
+    const Vector6d xi = H.ldlt().solve(-st.g);
+    if (!xi.allFinite()) break;
+    // Clamp a single step (protects against a degenerate system).
+    Vector6d step = xi;
+    const double rot = step.head<3>().norm();
+    if (rot > 0.2) step.head<3>() *= 0.2 / rot;
+    const double tr = step.tail<3>().norm();
+    if (tr > 0.01) step.tail<3>() *= 0.01 / tr;
+    T = apply_update(step, T);
+    if (!wide && rot < 2e-5 && tr < 2e-6) {
+      st = Stats();
+      accumulate(T, cfg_.occlusion_gate_m, cfg_.background_gate_m, false, frame, st);
+      break;
+    }
+  }
+  out.T_C_O = T;
+  out.n_samples = static_cast<int>(samples_.size());
+  out.n_inliers = st.inliers;
+  out.n_occluded = st.occluded;
+  out.residual_mm = st.inliers > 0 ? 1000.0 * std::sqrt(st.sum_r2 / st.inliers) : 0.0;
+  const int contradict = st.misses + st.outliers;
+  const double support = static_cast<double>(st.inliers) / std::max(1, st.inliers + contradict);
+  const double visible = out.n_samples > 0
+                             ? static_cast<double>(out.n_samples - st.occluded - st.outside) / out.n_samples
+                             : 0.0;
+  double colour_factor = 1.0;
+  out.ncc = 1.0;
+  if (st.sw > 20) {
+    // Joint NCC over the three channels (each mean-removed).
+    const Eigen::Vector3d mm = st.sm / st.sw;
+    const Eigen::Vector3d mi = st.si / st.sw;
+    const double var_m = (st.smm / st.sw - mm.cwiseProduct(mm)).sum();
+    const double var_i = (st.sii / st.sw - mi.cwiseProduct(mi)).sum();
+    const double cov = (st.smi / st.sw - mm.cwiseProduct(mi)).sum();
+    if (var_m > 75.0 && var_i > 3.0) {
+      out.ncc = cov / std::sqrt(var_m * var_i);
+      colour_factor = std::clamp((out.ncc - 0.4) / 0.4, 0.0, 1.0);
+    }
+  }
+  out.quality = support * std::clamp(visible / 0.3, 0.0, 1.0) * colour_factor;
+  return out;
+}
+
+TrackResult PoseTracker::make_result(const Registration& r, bool accepted) const {
+  TrackResult res;
+  res.state = state_;
+  res.pose_H = T_H_C_ * (state_ == TrackState::kInitializing && !accepted ? r.T_C_O : estimate_C_);
+  res.quality = r.quality;
+  res.residual_mm = r.residual_mm;
+  res.n_inliers = r.n_inliers;
+  res.n_samples = r.n_samples;
+  res.n_occluded = r.n_occluded;
+  res.colour_ncc = r.ncc;
+  res.accepted = accepted;
+  return res;
+}
+
+TrackResult PoseTracker::update(const RgbdFrame& frame) {
+  if (!initialized_) throw std::logic_error("tracker: update() before initialize()");
+  if (frame.depth_mm.rows != cam_.height || frame.depth_mm.cols != cam_.width || frame.colour.size() != frame.depth_mm.size())
+    throw std::invalid_argument("tracker: frame size does not match the camera");
+  prepare_observation(frame);
+
+  if (state_ == TrackState::kTracking) {
+    Eigen::Isometry3d pred = estimate_C_;
+    if (cfg_.velocity_gain > 0) {
+      Eigen::AngleAxisd aa(velocity_C_.linear());
+      Eigen::Isometry3d v = Eigen::Isometry3d::Identity();
+      v.linear() = Eigen::AngleAxisd(aa.angle() * cfg_.velocity_gain, aa.axis()).toRotationMatrix();
+      // Rotate about the object's centre, then translate.
+      const Eigen::Vector3d c = estimate_C_.translation();
+      const Eigen::Vector3d dc = (velocity_C_ * c) - c;
+      v.translation() = c + cfg_.velocity_gain * dc - v.linear() * c;
+      pred = v * estimate_C_;
+    }
+    const Registration r = register_pose(pred, cfg_.iterations, false, frame);
+    const Eigen::Isometry3d delta = r.T_C_O * estimate_C_.inverse();
+    const double step_m = (r.T_C_O.translation() - estimate_C_.translation()).norm();
+    const double step_deg = rotation_angle(delta.linear()) * 180.0 / M_PI;
+    const bool bad = r.quality < cfg_.lost_quality || r.n_inliers < cfg_.min_inliers || step_m > cfg_.max_step_m ||
+                     step_deg > cfg_.max_step_deg;
+    if (!bad) {
+      velocity_C_ = delta;
+      estimate_C_ = r.T_C_O;
+      bad_frames_ = 0;
+      return make_result(r, true);
+    }
+    velocity_C_ = Eigen::Isometry3d::Identity();
+    if (++bad_frames_ >= cfg_.lost_after_bad_frames) {
+      state_ = TrackState::kLost;
+      anchor_C_ = estimate_C_;
+      have_candidate_ = false;
+      next_hypothesis_ = 0;
+      good_reinit_frames_ = 0;
+    }
+    return make_result(r, false);
+  }
+
+  // Searching (initialising or re-initialising): track the best candidate and try a few new hypotheses.
+  if (state_ == TrackState::kLost) state_ = TrackState::kReinit;
+  Registration best;
+  bool have_best = false;
+  if (have_candidate_) {
+    best = register_pose(candidate_C_, cfg_.iterations, false, frame);
+    have_best = true;
+  }
+  const Eigen::Vector3d centre = anchor_C_.translation();
+  for (int k = 0; k < cfg_.reinit_hypotheses_per_frame; ++k) {
+    Eigen::Isometry3d start = anchor_C_;
+    start.linear() = hypotheses_[next_hypothesis_] * anchor_C_.linear();
+    start.translation() = centre;
+    next_hypothesis_ = (next_hypothesis_ + 1) % hypotheses_.size();
+    const Registration r = register_pose(start, cfg_.reinit_iterations, true, frame);
+    if (!have_best || r.quality > best.quality) {
+      best = r;
+      have_best = true;
+    }
+  }
+  candidate_C_ = best.T_C_O;
+  have_candidate_ = true;
+  good_reinit_frames_ = best.quality >= cfg_.reinit_quality && best.n_inliers >= cfg_.min_inliers
+                            ? good_reinit_frames_ + 1
+                            : 0;
+  if (good_reinit_frames_ >= cfg_.reinit_good_frames) {
+    state_ = TrackState::kTracking;
+    estimate_C_ = best.T_C_O;
+    velocity_C_ = Eigen::Isometry3d::Identity();
+    bad_frames_ = 0;
+    return make_result(best, true);
+  }
+  return make_result(best, false);
+}
+
+}  // namespace fg::tracker_sim
