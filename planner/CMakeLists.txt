@@ -23,3 +23,18 @@ target_link_libraries(planner_bench PRIVATE fg::planner CLI11::CLI11)
 # Writes seeded random case files for planner_bench.
 add_executable(planner_cases tools/planner_cases.cpp)
 target_link_libraries(planner_cases PRIVATE fg::planner CLI11::CLI11)
+
+# fg::planner_service: plan_request_t -> plan_t (validation, both algorithms, the reply); still no
+# transport, so tests drive it directly.
+add_library(fg_planner_service src/service.cpp)
+add_library(fg::planner_service ALIAS fg_planner_service)
+target_link_libraries(fg_planner_service PUBLIC fg::planner fg::lcmtypes PRIVATE fg::common)
+
+# fg::planner_node: the LCM transport of the service (subscribe PLAN_REQUEST, reply on PLAN).
+add_library(fg_planner_node src/node.cpp)
+add_library(fg::planner_node ALIAS fg_planner_node)
+target_link_libraries(fg_planner_node PUBLIC fg::planner_service fg::common)
+
+# The planner process (PLAN_REQUEST -> PLAN).
+add_executable(planner planner_main.cpp)
+target_link_libraries(planner PRIVATE fg::planner_node CLI11::CLI11)
