@@ -54,18 +54,25 @@ MotorConfig motor_from_json(const json& j, const MotorConfig& defaults, const st
 }  // namespace
 
 std::array<MotorConfig, kNumMotors> HwDriverConfig::default_motors() {
+  // The same ranges and defaults as sim_driver's MotorLimits, so swapping drivers changes nothing for the
+  // controller. Tendon spools: 0 = tendon just taut at rest, ~2.15 rad = full flexion, a little negative
+  // travel lets the tendon go slack. Palm: +-54 deg, inside the joint's hard stops.
   std::array<MotorConfig, kNumMotors> m;
-  m[0].name = "rotary_pair";
-  m[0].id = 1;
-  m[1].name = "finger_3";
-  m[1].id = 2;
-  m[2].name = "finger_4";
-  m[2].id = 3;
-  m[3].name = "palm";
-  m[3].id = 4;
-  m[3].min_rad = -0.96;  // 110 deg of palm rotation in all
-  m[3].max_rad = 0.96;
-  m[3].default_profile_velocity_rad_s = 1.5;
+  const char* names[kNumMotors] = {"rotary_pair", "finger_3", "finger_4", "palm"};
+  const double currents[kNumMotors] = {0.78, 0.70, 0.70, 1.69};
+  for (std::size_t i = 0; i < kNumMotors; ++i) {
+    m[i].name = names[i];
+    m[i].id = static_cast<std::uint8_t>(i + 1);
+    m[i].min_rad = -0.3;
+    m[i].max_rad = 2.3;
+    m[i].current_limit_a = 3.21;
+    m[i].default_current_a = currents[i];
+    m[i].default_profile_velocity_rad_s = 3.0;
+    m[i].max_profile_velocity_rad_s = 4.82;
+  }
+  m[3].min_rad = -0.9425;
+  m[3].max_rad = 0.9425;
+  m[3].default_profile_velocity_rad_s = 2.0;
   return m;
 }
 
@@ -88,7 +95,7 @@ void validate(const HwDriverConfig& c) {
     if (!ids.insert(m.id).second) throw HwConfigError(w + ": duplicate id " + std::to_string(m.id));
     if (!(std::isfinite(m.min_rad) && std::isfinite(m.max_rad) && m.min_rad < m.max_rad)) throw HwConfigError(w + ": need min_rad < max_rad");
     if (m.direction != 1 && m.direction != -1) throw HwConfigError(w + ".direction: must be 1 or -1");
-    if (!(m.current_limit_a > 0.0 && m.current_limit_a <= 3.2)) throw HwConfigError(w + ".current_limit_a: must be in (0, 3.2] A");
+    if (!(m.current_limit_a > 0.0 && m.current_limit_a <= 3.21)) throw HwConfigError(w + ".current_limit_a: must be in (0, 3.21] A (XM430 register maximum)");
     if (!(m.default_current_a > 0.0 && m.default_current_a <= m.current_limit_a)) throw HwConfigError(w + ".default_current_a: must be in (0, current_limit_a]");
     if (!(m.max_profile_velocity_rad_s > 0.0)) throw HwConfigError(w + ".max_profile_velocity_rad_s: must be > 0");
     if (!(m.default_profile_velocity_rad_s > 0.0 && m.default_profile_velocity_rad_s <= m.max_profile_velocity_rad_s)) {
