@@ -36,7 +36,8 @@ foreach(t IN LISTS FG_LCM_TYPES)
   add_custom_command(
     OUTPUT ${_cpp_dir}/fglcm/${t}.hpp
     COMMAND ${LCM_GEN} --cpp --cpp-hpath ${_cpp_dir} ${_src}
-    DEPENDS ${_src}
+    COMMAND ${CMAKE_COMMAND} -DHEADER=${_cpp_dir}/fglcm/${t}.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/inline_constants.cmake
+    DEPENDS ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/inline_constants.cmake
     COMMENT "lcm-gen --cpp ${t}" VERBATIM)
   list(APPEND _hpps ${_cpp_dir}/fglcm/${t}.hpp)
   add_custom_command(

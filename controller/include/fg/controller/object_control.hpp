@@ -1,0 +1,159 @@
+// Alg. 3 ObjectControl as a tick-driven state machine, with no transport in it.
+//
+// Every control tick the process hands it the newest pose estimate (tracker), the newest motor status
+// (driver) and any plan reply; it returns the motor command to publish, at most one plan request to send,
+// and its status. It never blocks: a plan is requested on one tick and used on the tick its reply
+// arrives (in lockstep the process holds the tick's acknowledgement until the reply is in, so planning
+// takes no simulated time).
+//
+// The loop, per goal of the sequence (paper, Alg. 3):
+//   orientation: while dist_R(R_g, R) > tau_R: recover if |T - T_center| > tau_T; plan from R (Alg. 1);
+//                take ONE modal action of at most sigma_R along the plan's first mode; perceive;
+//                delta = dist_R(R', R); sigma_R <- sigma_R + lambda (sigma_R - delta)   (per mode)
+//   translation (last, if the goal has a position): while |T_g - T| > tau_T: Alg. 2 step; act; perceive.
+// It stops safely (holding the grasp, with a reason) on a stale or lost pose, an object that left the
+// hand, planner silence or an error reply, a driver fault or stale status, or the task time limit.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "fg/controller/goal.hpp"
+#include "fg/modes/mode_executor.hpp"
+#include "fglcm/controller_status_t.hpp"
+#include "fglcm/hand_status_t.hpp"
+#include "fglcm/object_pose_t.hpp"
+#include "fglcm/plan_request_t.hpp"
+#include "fglcm/plan_t.hpp"
+
+namespace fg::controller {
+
+struct ControlConfig {
+  double rho = 0.2;                 // modal transition threshold, rad (paper: 0.2)
+  double planner_step_deg = 1.0;    // planner's enumeration step, deg
+  int variant = 1;                  // plan_request_t::VARIANT_* (1 = fast, 0 = paper)
+  double sigma_rz_deg = 10.0;       // initial yaw action size sigma_R, deg
+  double sigma_rx_deg = 15.0;       // initial roll action size sigma_R, deg
+  double sigma_min_deg = 2.0;       // clamp of the adaptive sigma_R, deg
+  double sigma_max_deg = 45.0;
+  double lambda = 0.3;              // interpolant of the sigma_R update (0 = fixed step)
+  double min_action_deg = 1.0;      // plan rotations smaller than this are skipped for the next mode, deg
+  double tau_r_deg = 3.0;           // goal orientation reached, deg
+  // The distance of the goal test and of the measured step delta. The paper's dist_R (L2 of the
+  // roll/pitch/yaw difference) is singular at pitch +-90 deg, where faces B and D lie (two orientations a
+  // degree apart can be tens of degrees apart in it), so the geodesic angle is the default; true selects
+  // dist_R as written.
+  bool paper_distance = false;
+  double tau_t_mm = 3.0;            // goal position reached, mm
+  double recovery_tau_mm = 8.0;     // tau_T: recover when farther than this from T_center, mm
+  double sigma_t_mm = 2.0;          // translation step sigma_T, mm
+  bool center_from_grasp = true;    // T_center = the object's position after the initial grasp
+  double center_x = 0.0, center_y = 0.0, center_z = -0.1;  // T_center if not from the grasp, m
+  double pose_stale_ms = 70.0;      // a pose older than this (publish time) stops the controller
+  double status_stale_ms = 100.0;   // a motor status older than this stops the controller
+  double plan_timeout_ms = 500.0;   // no plan reply within this stops the controller
+  double settle_ms = 100.0;         // after an action, wait for a pose captured this much later
+  double drop_distance_mm = 35.0;   // estimate this far from T_center = the object left the grasp
+  double task_timeout_s = 900.0;    // stack time limit for the whole task, s
+  double startup_timeout_s = 20.0;  // time to get a first pose and motor status, s
+  int max_actions = 5000;
+};
+
+// Inputs of one tick. Each sample carries the stack time it was published at.
+struct TickInput {
+  int64_t now_utime = 0;
+  std::optional<fglcm::object_pose_t> pose;     // newest pose whose publish time has passed
+  std::optional<fglcm::hand_status_t> status;   // newest motor status
+  std::optional<fglcm::plan_t> plan;            // a plan reply that arrived since the last tick
+};
+
+struct TickOutput {
+  modes::MotorCommand command;
+  bool send_command = false;                    // false until the driver has reported once
+  std::optional<fglcm::plan_request_t> plan_request;
+  fglcm::controller_status_t status{};
+  std::vector<std::string> events;              // notable happenings, for the log
+  bool finished = false;                        // DONE or STOPPED: the process may exit
+};
+
+class ObjectControl {
+ public:
+  ObjectControl(ControlConfig config, std::vector<Goal> goals, std::unique_ptr<modes::ModeExecutor> executor);
+
+  TickOutput tick(const TickInput& in);
+
+  int8_t phase() const { return phase_; }
+  int8_t stop_reason() const { return stop_reason_; }
+  const std::string& stop_text() const { return stop_text_; }
+  bool succeeded() const { return phase_ == fglcm::controller_status_t::PHASE_DONE; }
+  // Goals reached so far (a sequence counts each).
+  int goals_reached() const { return goals_reached_; }
+  const fglcm::controller_status_t& last_status() const { return status_; }
+  double plan_time_total_s() const { return plan_time_total_us_ * 1e-6; }
+  int64_t plan_replies() const { return plan_replies_; }
+
+  // Asks for a safe stop from outside (signal): holds and reports STOP_USER.
+  void request_stop(int8_t reason, const std::string& text);
+
+ private:
+  enum class Step { kNeedPlan, kAwaitPlan, kActing, kSettling };
+  struct Estimate {
+    Eigen::Quaterniond r;
+    Eigen::Vector3d t;
+    int64_t capture_utime;
+  };
+
+  void stop(int8_t reason, const std::string& text, TickOutput* out);
+  bool check_safety(const TickInput& in, TickOutput* out);
+  void run_phase(const TickInput& in, const Estimate& est, TickOutput* out);
+  void begin_goal(TickOutput* out);
+  void request_plan(const Estimate& est, bool translation, const Eigen::Vector3d& target, TickOutput* out);
+  void on_plan(const fglcm::plan_t& plan, const Estimate& est, const TickInput& in, TickOutput* out);
+  void on_action_done(const Estimate& before, const Estimate& after, TickOutput* out);
+  double& sigma_for(modes::Mode m);
+  double distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) const;
+  modes::PoseEstimate to_pose(const fglcm::object_pose_t& p) const;
+  modes::MotorStatus to_motors(const fglcm::hand_status_t& s) const;
+  void fill_status(const TickInput& in, TickOutput* out);
+
+  ControlConfig cfg_;
+  std::vector<Goal> goals_;
+  std::unique_ptr<modes::ModeExecutor> exec_;
+
+  int8_t phase_ = fglcm::controller_status_t::PHASE_WAITING;
+  int8_t stop_reason_ = fglcm::controller_status_t::STOP_NONE;
+  std::string stop_text_;
+  Step step_ = Step::kNeedPlan;
+  size_t goal_index_ = 0;
+  int goals_reached_ = 0;
+  int64_t start_utime_ = -1;
+  int64_t request_id_ = 0;
+  int64_t request_utime_ = 0;
+  int64_t action_end_utime_ = 0;
+  modes::Action action_;
+  std::optional<Estimate> before_action_;
+  std::optional<Estimate> latest_;
+  Eigen::Vector3d center_ = Eigen::Vector3d(0, 0, -0.1);
+  double sigma_rz_ = 0.0, sigma_rx_ = 0.0, sigma_t_ = 0.0;
+  int64_t n_actions_ = 0, n_recoveries_ = 0, plans_requested_ = 0, plan_replies_ = 0;
+  double plan_time_total_us_ = 0.0, last_plan_time_us_ = 0.0;
+  int8_t active_mode_ = 0;
+  std::string exec_phase_;
+  modes::MotorCommand last_command_{};
+  bool have_command_ = false;
+  fglcm::controller_status_t status_{};
+  int64_t tick_count_ = 0;
+};
+
+// dist_R (the paper's roll/pitch/yaw distance) and the geodesic angle, rad.
+double paper_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+
+const char* phase_name(int8_t phase);
+const char* stop_reason_name(int8_t reason);
+
+}  // namespace fg::controller

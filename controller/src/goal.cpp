@@ -1,0 +1,76 @@
+#include "fg/controller/goal.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "fg/common/cube_faces.hpp"
+
+namespace fg::controller {
+namespace {
+
+std::vector<double> parse_numbers(const std::string& text, size_t expected, const char* what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      throw std::invalid_argument(std::string(what) + ": '" + item + "' is not a number");
+    }
+    if (used != item.size() && item.find_first_not_of(" \t", used) != std::string::npos)
+      throw std::invalid_argument(std::string(what) + ": '" + item + "' is not a number");
+    if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + ": non-finite value");
+    out.push_back(v);
+  }
+  if (out.size() != expected)
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(expected) +
+                                " comma-separated numbers, got " + std::to_string(out.size()));
+  return out;
+}
+
+}  // namespace
+
+Goal parse_orientation_goal(const std::string& text) {
+  Goal g;
+  if (text.size() == 1) {
+    const auto face = cube_face_index(text[0]);
+    if (!face) throw std::invalid_argument("goal '" + text + "': a face must be one of A-F");
+    g.face = *face;
+    g.orientation = cube_face_orientation(*face);
+    g.label = std::string(1, static_cast<char>('A' + *face));
+    return g;
+  }
+  const auto q = parse_numbers(text, 4, "orientation w,x,y,z");
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (std::fabs(n - 1.0) > 1e-3)
+    throw std::invalid_argument("orientation '" + text + "' is not a unit quaternion (norm " + std::to_string(n) + ")");
+  g.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  g.label = "q(" + text + ")";
+  return g;
+}
+
+std::vector<Goal> parse_face_sequence(const std::string& text) {
+  std::vector<Goal> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.size() != 1 || !cube_face_index(item[0]))
+      throw std::invalid_argument("sequence '" + text + "': '" + item + "' is not a face A-F");
+    out.push_back(parse_orientation_goal(item));
+  }
+  if (out.empty()) throw std::invalid_argument("sequence is empty");
+  return out;
+}
+
+Eigen::Vector3d parse_position(const std::string& text) {
+  const auto p = parse_numbers(text, 3, "position x,y,z");
+  if (std::fabs(p[0]) > 0.5 || std::fabs(p[1]) > 0.5 || std::fabs(p[2]) > 0.5)
+    throw std::invalid_argument("position '" + text + "' is more than 0.5 m from the palm");
+  return {p[0], p[1], p[2]};
+}
+
+}  // namespace fg::controller

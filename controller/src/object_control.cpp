@@ -1,0 +1,471 @@
+#include "fg/controller/object_control.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "fg/common/geometry.hpp"
+#include "fg/planner/rotation.hpp"
+
+namespace fg::controller {
+namespace {
+using CS = fglcm::controller_status_t;
+using PT = fglcm::plan_t;
+constexpr double kDeg = M_PI / 180.0;
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+bool is_rotation(int8_t mode) { return mode == PT::MODE_ROT_Z || mode == PT::MODE_ROT_X; }
+bool is_translation(int8_t mode) { return mode == PT::MODE_TRANS_Y || mode == PT::MODE_TRANS_Z; }
+
+}  // namespace
+
+double paper_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return planner::paper_distance(a, b);
+}
+
+const char* phase_name(int8_t phase) {
+  switch (phase) {
+    case CS::PHASE_WAITING: return "waiting";
+    case CS::PHASE_GRASPING: return "grasping";
+    case CS::PHASE_ORIENT: return "orient";
+    case CS::PHASE_RECOVER: return "recover";
+    case CS::PHASE_TRANSLATE: return "translate";
+    case CS::PHASE_DONE: return "done";
+    case CS::PHASE_STOPPED: return "stopped";
+    default: return "?";
+  }
+}
+
+const char* stop_reason_name(int8_t reason) {
+  switch (reason) {
+    case CS::STOP_NONE: return "none";
+    case CS::STOP_STALE_POSE: return "stale_pose";
+    case CS::STOP_LOST_TRACK: return "lost_track";
+    case CS::STOP_DROP: return "drop";
+    case CS::STOP_PLANNER_SILENT: return "planner_silent";
+    case CS::STOP_DRIVER_FAULT: return "driver_fault";
+    case CS::STOP_USER: return "user_stop";
+    case CS::STOP_TIMEOUT: return "timeout";
+    case CS::STOP_PLANNER_ERROR: return "planner_error";
+    case CS::STOP_MODE_FAILED: return "mode_failed";
+    default: return "?";
+  }
+}
+
+ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
+                             std::unique_ptr<modes::ModeExecutor> executor)
+    : cfg_(config), goals_(std::move(goals)), exec_(std::move(executor)) {
+  if (goals_.empty()) throw std::invalid_argument("ObjectControl: no goal");
+  if (!exec_) throw std::invalid_argument("ObjectControl: no mode executor");
+  if (!(cfg_.rho > 0) || !(cfg_.tau_r_deg > 0) || !(cfg_.tau_t_mm > 0) || !(cfg_.sigma_min_deg > 0) ||
+      cfg_.sigma_max_deg < cfg_.sigma_min_deg || cfg_.lambda < 0 || cfg_.lambda > 1 || !(cfg_.sigma_t_mm > 0) ||
+      !(cfg_.planner_step_deg > 0) || cfg_.planner_step_deg > 90 || (cfg_.variant != 0 && cfg_.variant != 1))
+    throw std::invalid_argument("ObjectControl: configuration out of range");
+  if (cfg_.min_action_deg < 0 || cfg_.min_action_deg > cfg_.tau_r_deg)
+    throw std::invalid_argument("ObjectControl: min_action_deg must be in [0, tau_r_deg]");
+  sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
+  sigma_rx_ = std::clamp(cfg_.sigma_rx_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
+  sigma_t_ = cfg_.sigma_t_mm * 1e-3;
+  center_ = Eigen::Vector3d(cfg_.center_x, cfg_.center_y, cfg_.center_z);
+}
+
+double ObjectControl::distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) const {
+  return cfg_.paper_distance ? controller::paper_distance(a, b) : a.angularDistance(b);
+}
+
+double& ObjectControl::sigma_for(modes::Mode m) { return m == modes::Mode::kRotX ? sigma_rx_ : sigma_rz_; }
+
+modes::PoseEstimate ObjectControl::to_pose(const fglcm::object_pose_t& p) const {
+  modes::PoseEstimate e;
+  e.capture_utime = p.capture_utime;
+  e.position = vec_from(p.position);
+  e.orientation = quat_from_wxyz(p.orientation);
+  e.quality = p.quality;
+  e.valid = p.tracking_state == fglcm::object_pose_t::STATE_TRACKING;
+  return e;
+}
+
+modes::MotorStatus ObjectControl::to_motors(const fglcm::hand_status_t& s) const {
+  modes::MotorStatus m;
+  m.utime = s.utime;
+  for (int i = 0; i < modes::kNumMotors; ++i) {
+    m.position[i] = s.present_position[i];
+    m.velocity[i] = s.present_velocity[i];
+    m.current[i] = s.present_current[i];
+    m.hardware_error[i] = s.hardware_error[i];
+  }
+  m.driver_ok = s.driver_state == fglcm::hand_status_t::DRIVER_OK ||
+                s.driver_state == fglcm::hand_status_t::DRIVER_STARTING ||
+                s.driver_state == fglcm::hand_status_t::DRIVER_STALE_HOLD;
+  return m;
+}
+
+void ObjectControl::request_stop(int8_t reason, const std::string& text) {
+  if (phase_ == CS::PHASE_DONE || phase_ == CS::PHASE_STOPPED) return;
+  phase_ = CS::PHASE_STOPPED;
+  stop_reason_ = reason;
+  stop_text_ = text;
+}
+
+void ObjectControl::stop(int8_t reason, const std::string& text, TickOutput* out) {
+  request_stop(reason, text);
+  out->events.push_back(std::string("STOP (") + stop_reason_name(reason) + "): " + text);
+}
+
+bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
+  const int64_t now = in.now_utime;
+  const double since_start_s = (now - start_utime_) * 1e-6;
+  const bool started = phase_ != CS::PHASE_WAITING;
+  // Motor status: present, fresh, no fault.
+  if (!in.status) {
+    if (started || since_start_s > cfg_.startup_timeout_s) {
+      stop(CS::STOP_DRIVER_FAULT, "no motor status from the driver", out);
+      return false;
+    }
+    return true;
+  }
+  const auto& st = *in.status;
+  if (started && (now - st.utime) * 1e-3 > cfg_.status_stale_ms) {
+    stop(CS::STOP_DRIVER_FAULT, fmt("motor status %.0f ms old", (now - st.utime) * 1e-3), out);
+    return false;
+  }
+  if (st.driver_state == fglcm::hand_status_t::DRIVER_FAULT ||
+      st.driver_state == fglcm::hand_status_t::DRIVER_TORQUE_OFF) {
+    stop(CS::STOP_DRIVER_FAULT, std::string("driver reports ") +
+                                    (st.driver_state == fglcm::hand_status_t::DRIVER_FAULT ? "a fault" : "torque off"),
+         out);
+    return false;
+  }
+  for (int i = 0; i < modes::kNumMotors; ++i) {
+    if (st.hardware_error[i] != 0) {
+      stop(CS::STOP_DRIVER_FAULT, "motor " + std::to_string(i) + " hardware error " + std::to_string(st.hardware_error[i]),
+           out);
+      return false;
+    }
+  }
+  // Pose: present, fresh, tracking.
+  if (!in.pose) {
+    if (started || since_start_s > cfg_.startup_timeout_s) {
+      stop(CS::STOP_STALE_POSE, "no pose estimate from the tracker", out);
+      return false;
+    }
+    return true;
+  }
+  const auto& p = *in.pose;
+  if ((now - p.utime) * 1e-3 > cfg_.pose_stale_ms && (started || since_start_s > cfg_.startup_timeout_s)) {
+    stop(CS::STOP_STALE_POSE, fmt("newest pose is %.0f ms old", (now - p.utime) * 1e-3), out);
+    return false;
+  }
+  if (started && p.tracking_state != fglcm::object_pose_t::STATE_TRACKING) {
+    stop(CS::STOP_LOST_TRACK, "tracker lost the object", out);
+    return false;
+  }
+  if (phase_ != CS::PHASE_WAITING && phase_ != CS::PHASE_GRASPING && latest_) {
+    const double d = (latest_->t - center_).norm();
+    if (d * 1e3 > cfg_.drop_distance_mm) {
+      stop(CS::STOP_DROP, fmt("object estimated %.1f mm from the grasp centre: left the hand", d * 1e3), out);
+      return false;
+    }
+  }
+  if (since_start_s > cfg_.task_timeout_s) {
+    stop(CS::STOP_TIMEOUT, fmt("task time limit of %.0f s reached", cfg_.task_timeout_s), out);
+    return false;
+  }
+  if (n_actions_ >= cfg_.max_actions) {
+    stop(CS::STOP_TIMEOUT, fmt("action limit of %.0f reached", cfg_.max_actions), out);
+    return false;
+  }
+  return true;
+}
+
+void ObjectControl::begin_goal(TickOutput* out) {
+  phase_ = CS::PHASE_ORIENT;
+  step_ = Step::kNeedPlan;
+  out->events.push_back("goal " + std::to_string(goal_index_ + 1) + "/" + std::to_string(goals_.size()) + ": " +
+                        goals_[goal_index_].label);
+}
+
+void ObjectControl::request_plan(const Estimate& est, bool translation, const Eigen::Vector3d& target,
+                                 TickOutput* out) {
+  fglcm::plan_request_t r{};
+  r.utime = 0;  // stamped by the process
+  r.request_id = ++request_id_;
+  quat_to_wxyz(est.r, r.start_orientation);
+  quat_to_wxyz(goals_[goal_index_].orientation, r.goal_orientation);
+  vec_to(est.t, r.start_position);
+  vec_to(target, r.goal_position);
+  r.rho = cfg_.rho;
+  r.step = cfg_.planner_step_deg * kDeg;
+  r.step_translation = translation ? sigma_t_ : 0.0;
+  r.variant = static_cast<int8_t>(cfg_.variant);
+  out->plan_request = r;
+  ++plans_requested_;
+  step_ = Step::kAwaitPlan;
+}
+
+void ObjectControl::on_plan(const fglcm::plan_t& plan, const Estimate& est, const TickInput& in, TickOutput* out) {
+  ++plan_replies_;
+  plan_time_total_us_ += plan.compute_time_us;
+  last_plan_time_us_ = plan.compute_time_us;
+  if (plan.status == PT::STATUS_BAD_REQUEST) {
+    stop(CS::STOP_PLANNER_ERROR, "planner rejected the request (error " + std::to_string(plan.error_code) + ")", out);
+    return;
+  }
+  if (plan.status == PT::STATUS_UNREACHABLE_TRANSLATION) {
+    stop(CS::STOP_PLANNER_ERROR, "the goal needs a translation along x, which the Model Q cannot make", out);
+    return;
+  }
+  if (plan.status != PT::STATUS_OK) {
+    stop(CS::STOP_PLANNER_ERROR, "planner found no plan (status " + std::to_string(plan.status) + ")", out);
+    return;
+  }
+  const bool want_rotation = phase_ == CS::PHASE_ORIENT;
+  int8_t mode = PT::MODE_NONE;
+  double magnitude = 0.0;
+  // The first action of the plan that is worth taking: a modal rotation smaller than min_action_deg is a
+  // residue of the last action (the plan is recomputed after every action), so it is skipped in favour of
+  // the next mode; if every action is that small, the largest is taken.
+  const double min_size = want_rotation ? cfg_.min_action_deg * kDeg : 1e-9;
+  double largest = 0.0;
+  int8_t largest_mode = PT::MODE_NONE;
+  for (int i = 0; i < plan.num_actions; ++i) {
+    const int8_t m = plan.action_mode[i];
+    const double a = plan.action_magnitude[i];
+    if (!(want_rotation ? is_rotation(m) : is_translation(m)) || std::fabs(a) <= 1e-9) continue;
+    if (std::fabs(a) > std::fabs(largest)) {
+      largest = a;
+      largest_mode = m;
+    }
+    if (std::fabs(a) >= min_size) {
+      mode = m;
+      magnitude = a;
+      break;
+    }
+  }
+  if (mode == PT::MODE_NONE && largest_mode != PT::MODE_NONE) {
+    mode = largest_mode;
+    magnitude = largest;
+  }
+  if (mode == PT::MODE_NONE) {
+    if (want_rotation) {
+      stop(CS::STOP_PLANNER_ERROR,
+           fmt("plan has no rotation although dist_R to the goal is %.1f deg (paper variant within rho?)",
+               distance(goals_[goal_index_].orientation, est.r) / kDeg),
+           out);
+    } else {
+      step_ = Step::kNeedPlan;  // at the target along the reachable axes: the phase check moves on
+    }
+    return;
+  }
+  action_.mode = static_cast<modes::Mode>(mode);
+  if (want_rotation) {
+    const double s = sigma_for(action_.mode);
+    action_.magnitude = std::copysign(std::min(std::fabs(magnitude), s), magnitude);
+  } else {
+    action_.magnitude = magnitude;
+  }
+  before_action_ = est;
+  active_mode_ = mode;
+  ++n_actions_;
+  exec_->begin_action(action_, in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+  step_ = Step::kActing;
+  out->events.push_back(std::string("action ") + std::to_string(n_actions_) + ": " +
+                        (mode == PT::MODE_ROT_Z   ? "yaw "
+                         : mode == PT::MODE_ROT_X ? "roll "
+                         : mode == PT::MODE_TRANS_Y ? "y "
+                                                  : "z ") +
+                        (is_rotation(mode) ? fmt("%+.1f deg", action_.magnitude / kDeg)
+                                           : fmt("%+.1f mm", action_.magnitude * 1e3)));
+}
+
+void ObjectControl::on_action_done(const Estimate& before, const Estimate& after, TickOutput* out) {
+  if (is_rotation(active_mode_)) {
+    // Alg. 3 line 10, sigma_R <- sigma_R + lambda (sigma_R - delta), per mode. When the plan's remainder
+    // was smaller than sigma_R, the commanded size stands in for sigma_R so a short last step does not
+    // inflate the step size.
+    const double delta = distance(after.r, before.r);
+    double& s = sigma_for(action_.mode);
+    const double commanded = std::fabs(action_.magnitude);
+    s = std::clamp(s + cfg_.lambda * (commanded - delta), cfg_.sigma_min_deg * kDeg, cfg_.sigma_max_deg * kDeg);
+    out->events.push_back(fmt("  measured %.1f deg for %.1f deg; sigma_R now %.1f deg", delta / kDeg, commanded / kDeg,
+                              s / kDeg));
+  } else {
+    out->events.push_back(fmt("  moved %.1f mm", (after.t - before.t).norm() * 1e3));
+  }
+  active_mode_ = PT::MODE_NONE;
+  step_ = Step::kNeedPlan;
+}
+
+void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutput* out) {
+  const Goal& goal = goals_[goal_index_];
+  switch (step_) {
+    case Step::kAwaitPlan: {
+      if (in.plan && in.plan->request_id == request_id_) {
+        on_plan(*in.plan, est, in, out);
+      } else if ((in.now_utime - request_utime_) * 1e-3 > cfg_.plan_timeout_ms) {
+        stop(CS::STOP_PLANNER_SILENT, fmt("no plan reply within %.0f ms", cfg_.plan_timeout_ms), out);
+      }
+      return;
+    }
+    case Step::kActing: {
+      const auto r = exec_->step(in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+      last_command_ = r.command;
+      have_command_ = true;
+      exec_phase_ = r.phase;
+      if (r.status == modes::Status::kFailed) {
+        stop(CS::STOP_MODE_FAILED, "mode action failed: " + r.failure, out);
+      } else if (r.status == modes::Status::kDone) {
+        action_end_utime_ = in.now_utime;
+        step_ = Step::kSettling;
+      }
+      return;
+    }
+    case Step::kSettling: {
+      if (est.capture_utime >= action_end_utime_ + static_cast<int64_t>(cfg_.settle_ms * 1e3)) {
+        on_action_done(*before_action_, est, out);
+      }
+      return;
+    }
+    case Step::kNeedPlan:
+      break;
+  }
+  // kNeedPlan: decide what the next action is for, then ask for a plan.
+  const double err_r = distance(goal.orientation, est.r);
+  // Recovery looks at y and z only: the Model Q cannot translate along x (paper, Sec. VI).
+  Eigen::Vector3d off = est.t - center_;
+  off.x() = 0.0;
+  if (phase_ == CS::PHASE_RECOVER) {
+    // Leave recovery a little inside tau_T (hysteresis), so the next rotation does not re-enter at once.
+    if (off.norm() * 1e3 <= 0.6 * cfg_.recovery_tau_mm) {
+      phase_ = CS::PHASE_ORIENT;
+      out->events.push_back("recovered");
+    } else {
+      Eigen::Vector3d target = center_;
+      target.x() = est.t.x();
+      request_plan(est, true, target, out);
+      return;
+    }
+  }
+  if (phase_ == CS::PHASE_ORIENT) {
+    if (err_r > cfg_.tau_r_deg * kDeg) {
+      if (off.norm() * 1e3 > cfg_.recovery_tau_mm) {
+        phase_ = CS::PHASE_RECOVER;
+        ++n_recoveries_;
+        out->events.push_back(fmt("recovery: object %.1f mm from the workspace centre", off.norm() * 1e3));
+        Eigen::Vector3d target = center_;
+        target.x() = est.t.x();
+        request_plan(est, true, target, out);
+        return;
+      }
+      request_plan(est, false, est.t, out);
+      return;
+    }
+    if (goal.position) {
+      phase_ = CS::PHASE_TRANSLATE;
+      out->events.push_back(fmt("orientation reached (%.1f deg): translating", err_r / kDeg));
+    }
+  }
+  if (phase_ == CS::PHASE_TRANSLATE) {
+    const double err_t = (*goal.position - est.t).norm();
+    if (err_t * 1e3 > cfg_.tau_t_mm) {
+      request_plan(est, true, *goal.position, out);
+      return;
+    }
+  }
+  // Goal reached.
+  ++goals_reached_;
+  out->events.push_back(fmt("goal reached: %.1f deg", err_r / kDeg) + " (" + goal.label + ")");
+  if (goal_index_ + 1 < goals_.size()) {
+    ++goal_index_;
+    begin_goal(out);
+  } else {
+    phase_ = CS::PHASE_DONE;
+    out->events.push_back("task done");
+  }
+}
+
+TickOutput ObjectControl::tick(const TickInput& in) {
+  TickOutput out;
+  ++tick_count_;
+  if (start_utime_ < 0) start_utime_ = in.now_utime;
+  if (in.pose && in.pose->tracking_state == fglcm::object_pose_t::STATE_TRACKING) {
+    latest_ = Estimate{quat_from_wxyz(in.pose->orientation), vec_from(in.pose->position), in.pose->capture_utime};
+  }
+  const bool finished_before = phase_ == CS::PHASE_DONE || phase_ == CS::PHASE_STOPPED;
+  if (!finished_before) {
+    if (check_safety(in, &out)) {
+      if (phase_ == CS::PHASE_WAITING && in.status && in.pose &&
+          in.pose->tracking_state == fglcm::object_pose_t::STATE_TRACKING) {
+        exec_->begin_grasp(in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+        phase_ = CS::PHASE_GRASPING;
+        out.events.push_back("grasping");
+      }
+      if (phase_ == CS::PHASE_GRASPING) {
+        const auto r = exec_->step(in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+        last_command_ = r.command;
+        have_command_ = true;
+        exec_phase_ = r.phase;
+        if (r.status == modes::Status::kFailed) {
+          stop(CS::STOP_MODE_FAILED, "grasp failed: " + r.failure, &out);
+        } else if (r.status == modes::Status::kDone && latest_) {
+          if (cfg_.center_from_grasp) center_ = latest_->t;
+          out.events.push_back(fmt("grasped at (%.1f, %.1f, %.1f) mm", center_.x() * 1e3, center_.y() * 1e3,
+                                   center_.z() * 1e3));
+          begin_goal(&out);
+        }
+      } else if (phase_ != CS::PHASE_WAITING && latest_) {
+        run_phase(in, *latest_, &out);
+      }
+    }
+  }
+  if (out.plan_request) request_utime_ = in.now_utime;
+  // Between actions and after a stop the last command stands (it holds the grasp force); before the first
+  // executor command, nothing is sent.
+  if (have_command_) {
+    out.command = last_command_;
+    out.send_command = true;
+  } else if (in.status && phase_ == CS::PHASE_STOPPED) {
+    out.command = exec_->hold(to_motors(*in.status));
+    out.send_command = true;
+  }
+  out.finished = phase_ == CS::PHASE_DONE || phase_ == CS::PHASE_STOPPED;
+  fill_status(in, &out);
+  return out;
+}
+
+void ObjectControl::fill_status(const TickInput& in, TickOutput* out) {
+  auto& s = out->status;
+  s.utime = in.now_utime;
+  s.tick = tick_count_;
+  s.phase = phase_;
+  s.active_mode = active_mode_;
+  const Goal& goal = goals_[std::min(goal_index_, goals_.size() - 1)];
+  if (latest_) {
+    s.err_rot = paper_distance(goal.orientation, latest_->r);
+    s.err_rot_geodesic = goal.orientation.angularDistance(latest_->r);
+    if (phase_ == CS::PHASE_RECOVER) {
+      s.err_pos = (latest_->t - center_).norm();
+    } else if (goal.position) {
+      s.err_pos = (*goal.position - latest_->t).norm();
+    } else {
+      s.err_pos = (latest_->t - center_).norm();
+    }
+  }
+  s.sigma_r = active_mode_ == PT::MODE_ROT_X ? sigma_rx_ : sigma_rz_;
+  s.sigma_t = sigma_t_;
+  s.n_actions = n_actions_;
+  s.n_regrasps = exec_->regrasps();
+  s.n_recoveries = n_recoveries_;
+  s.plans_requested = plans_requested_;
+  s.last_plan_time_us = last_plan_time_us_;
+  s.goal_index = static_cast<int16_t>(goal_index_);
+  s.stop_reason = stop_reason_;
+  status_ = s;
+}
+
+}  // namespace fg::controller

@@ -1,0 +1,33 @@
+#include <gtest/gtest.h>
+
+#include "fg/common/cube_faces.hpp"
+#include "fg/controller/goal.hpp"
+
+namespace {
+using fg::controller::parse_face_sequence;
+using fg::controller::parse_orientation_goal;
+
+TEST(Goal, FacesAndQuaternions) {
+  const auto b = parse_orientation_goal("b");
+  EXPECT_EQ(b.face, 1);
+  EXPECT_NEAR(b.orientation.angularDistance(fg::cube_face_orientation(1)), 0.0, 1e-12);
+  const auto q = parse_orientation_goal("0.7071068,0,0.7071068,0");
+  EXPECT_EQ(q.face, -1);
+  EXPECT_NEAR(q.orientation.norm(), 1.0, 1e-12);
+  const auto seq = parse_face_sequence("F,A,B,C,D,E,F");
+  ASSERT_EQ(seq.size(), 7u);
+  EXPECT_EQ(seq.front().label, "F");
+}
+
+TEST(Goal, BadInputIsAClearError) {
+  EXPECT_THROW(parse_orientation_goal("G"), std::invalid_argument);
+  EXPECT_THROW(parse_orientation_goal("1,0,0"), std::invalid_argument);
+  EXPECT_THROW(parse_orientation_goal("2,0,0,0"), std::invalid_argument);
+  EXPECT_THROW(parse_orientation_goal("nan,0,0,0"), std::invalid_argument);
+  EXPECT_THROW(parse_orientation_goal("1,x,0,0"), std::invalid_argument);
+  EXPECT_THROW(parse_face_sequence("A,,B"), std::invalid_argument);
+  EXPECT_THROW(parse_face_sequence("A,BB"), std::invalid_argument);
+  EXPECT_THROW(fg::controller::parse_position("0,0,9"), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,266 @@
+// ObjectControl (Alg. 3) against a kinematic stand-in for hand and tracker: a fake mode executor whose
+// actions rotate or translate a fake object (under-rotating, with off-axis slop and drift), a tracker
+// stand-in with latency and noise, and the real planner service answering plan requests in-process.
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <random>
+
+#include "fg/common/cube_faces.hpp"
+#include "fg/common/geometry.hpp"
+#include "fg/controller/object_control.hpp"
+#include "fg/planner/service.hpp"
+
+namespace {
+using namespace fg;
+using CS = fglcm::controller_status_t;
+constexpr double kDeg = M_PI / 180.0;
+
+struct World {
+  Eigen::Quaterniond r = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d t{0.0, 0.0, -0.1};
+  bool dropped = false;
+};
+
+// Executes actions on the World over a few ticks: rotations achieve `efficiency` of the request plus a
+// little off-axis rotation; every action drifts the object along y.
+class FakeExecutor : public modes::ModeExecutor {
+ public:
+  FakeExecutor(World* w, double efficiency, double drift_mm) : w_(w), eff_(efficiency), drift_(drift_mm * 1e-3) {}
+  void begin_grasp(int64_t, const modes::PoseEstimate&, const modes::MotorStatus&) override { ticks_left_ = 10; }
+  void begin_action(const modes::Action& a, int64_t, const modes::PoseEstimate& pose,
+                    const modes::MotorStatus&) override {
+    EXPECT_TRUE(pose.valid);
+    EXPECT_TRUE(std::isfinite(a.magnitude));
+    action_ = a;
+    ticks_left_ = 6;
+    ++actions_;
+  }
+  modes::StepResult step(int64_t, const modes::PoseEstimate&, const modes::MotorStatus&) override {
+    modes::StepResult r;
+    r.command.goal_position = {0.1, 0.2, 0.3, 0.0};
+    if (--ticks_left_ > 0) return r;
+    r.status = modes::Status::kDone;
+    if (action_.mode == modes::Mode::kRotZ) {
+      w_->r = Eigen::Quaterniond(rot_z(eff_ * action_.magnitude) * rot_y(0.01 * action_.magnitude)) * w_->r;
+      w_->t.y() += drift_;
+      if (std::fabs(action_.magnitude) > 0.5) ++regrasps_;
+    } else if (action_.mode == modes::Mode::kRotX) {
+      w_->r = Eigen::Quaterniond(rot_x(eff_ * action_.magnitude)) * w_->r;
+      w_->t.y() += drift_;
+    } else if (action_.mode == modes::Mode::kTransY) {
+      w_->t.y() += 0.9 * action_.magnitude;
+    } else if (action_.mode == modes::Mode::kTransZ) {
+      w_->t.z() += 0.9 * action_.magnitude;
+    }
+    action_ = {};
+    return r;
+  }
+  modes::MotorCommand hold(const modes::MotorStatus&) const override { return {}; }
+  int64_t regrasps() const override { return regrasps_; }
+  int actions_ = 0;
+
+ private:
+  World* w_;
+  double eff_, drift_;
+  modes::Action action_;
+  int ticks_left_ = 0;
+  int64_t regrasps_ = 0;
+};
+
+struct Harness {
+  World world;
+  FakeExecutor* exec = nullptr;
+  std::unique_ptr<controller::ObjectControl> dut;
+  planner::PlanService planner;
+  std::mt19937 rng{3};
+  std::deque<fglcm::object_pose_t> in_flight;  // captured, not yet published
+  std::optional<fglcm::object_pose_t> newest;
+  std::optional<fglcm::plan_t> reply;
+  int64_t now = 0;
+  bool tracker_alive = true;
+  bool planner_alive = true;
+  std::vector<std::string> events;
+
+  Harness(std::vector<controller::Goal> goals, controller::ControlConfig cfg = {}, double eff = 0.8,
+          double drift_mm = 0.5) {
+    auto e = std::make_unique<FakeExecutor>(&world, eff, drift_mm);
+    exec = e.get();
+    dut = std::make_unique<controller::ObjectControl>(cfg, std::move(goals), std::move(e));
+  }
+  fglcm::hand_status_t status() const {
+    fglcm::hand_status_t s{};
+    s.utime = now;
+    s.driver_state = fglcm::hand_status_t::DRIVER_OK;
+    return s;
+  }
+  // One 60 Hz tick: camera capture (latency 2 ticks, noise 0.3 deg / 0.3 mm), controller, planner.
+  controller::TickOutput tick() {
+    now += 16667;
+    if (tracker_alive) {
+      std::normal_distribution<double> n(0.0, 1.0);
+      fglcm::object_pose_t p{};
+      p.capture_utime = now;
+      p.utime = now + 25000;
+      const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      quat_to_wxyz(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * kDeg * n(rng), axis)) * world.r, p.orientation);
+      vec_to(world.t + 0.0003 * Eigen::Vector3d(n(rng), n(rng), n(rng)), p.position);
+      p.tracking_state = fglcm::object_pose_t::STATE_TRACKING;
+      p.quality = 0.9;
+      in_flight.push_back(p);
+    }
+    while (!in_flight.empty() && in_flight.front().utime <= now) {
+      newest = in_flight.front();
+      in_flight.pop_front();
+    }
+    controller::TickInput in;
+    in.now_utime = now;
+    in.pose = newest;
+    in.status = status();
+    in.plan = reply;
+    reply.reset();
+    auto out = dut->tick(in);
+    if (out.plan_request && planner_alive) {
+      fglcm::plan_t p;
+      planner.handle(*out.plan_request, now, &p);
+      reply = p;
+    }
+    for (auto& e : out.events) events.push_back(e);
+    return out;
+  }
+  bool run(int max_ticks) {
+    for (int i = 0; i < max_ticks; ++i) {
+      if (tick().finished) return true;
+    }
+    return false;
+  }
+  std::string log() const {
+    std::string s;
+    for (const auto& e : events) s += e + "\n";
+    return s;
+  }
+};
+
+TEST(ObjectControl, ReachesFaceBFromFaceAWithUnderRotatingModes) {
+  Harness h({controller::parse_orientation_goal("B")});
+  ASSERT_TRUE(h.run(20000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  const double err = h.world.r.angularDistance(cube_face_orientation(1));
+  EXPECT_LT(err, 4.0 * kDeg) << h.log();
+  EXPECT_GT(h.dut->last_status().n_actions, 3);
+  EXPECT_EQ(h.dut->goals_reached(), 1);
+}
+
+TEST(ObjectControl, AdaptsSigmaUpWhenModesUnderRotate) {
+  controller::ControlConfig cfg;
+  cfg.sigma_rz_deg = 5.0;
+  cfg.sigma_rx_deg = 5.0;
+  cfg.lambda = 0.5;
+  Harness h({controller::parse_orientation_goal("0.7071068,0,0,0.7071068")}, cfg, 0.6, 0.0);  // yaw 90
+  ASSERT_TRUE(h.run(20000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  // Under-rotation by 40% makes delta < sigma, so sigma_R grows above its initial 5 deg.
+  EXPECT_GT(h.dut->last_status().sigma_r, 5.5 * kDeg) << h.log();
+}
+
+TEST(ObjectControl, RecoversWhenTheObjectDriftsOffCentre) {
+  controller::ControlConfig cfg;
+  cfg.recovery_tau_mm = 4.0;
+  Harness h({controller::parse_orientation_goal("C")}, cfg, 0.9, 1.5);
+  ASSERT_TRUE(h.run(40000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_GT(h.dut->last_status().n_recoveries, 0) << h.log();
+  EXPECT_LT(std::fabs(h.world.t.y()), 0.005);
+}
+
+TEST(ObjectControl, TranslatesLastToAPositionGoal) {
+  auto goal = controller::parse_orientation_goal("A");
+  goal.position = Eigen::Vector3d(0.0, -0.018, -0.1);  // the paper's 1.8 cm along -y
+  controller::ControlConfig cfg;
+  cfg.center_from_grasp = false;
+  cfg.recovery_tau_mm = 30.0;
+  Harness h({goal}, cfg);
+  ASSERT_TRUE(h.run(20000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_NEAR(h.world.t.y(), -0.018, 0.0035);
+}
+
+TEST(ObjectControl, RunsAFaceSequence) {
+  Harness h(controller::parse_face_sequence("F,A,B,C,D,E,F"));
+  h.world.r = cube_face_orientation(5);
+  ASSERT_TRUE(h.run(100000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_EQ(h.dut->goals_reached(), 7);
+}
+
+TEST(ObjectControl, StopsOnAStalePoseWithinOneHundredMilliseconds) {
+  Harness h({controller::parse_orientation_goal("B")});
+  for (int i = 0; i < 120; ++i) h.tick();  // grasped and acting
+  ASSERT_NE(h.dut->phase(), CS::PHASE_STOPPED);
+  h.tracker_alive = false;
+  h.in_flight.clear();
+  const int64_t killed = h.now;
+  while (!h.tick().finished && h.now - killed < 1000000) {
+  }
+  EXPECT_EQ(h.dut->stop_reason(), CS::STOP_STALE_POSE) << h.log();
+  EXPECT_LE(h.now - killed, 100000) << "stopped after " << (h.now - killed) / 1000 << " ms";
+  // After the stop the command no longer changes: no motion is commanded.
+  const auto a = h.tick().command.goal_position;
+  const auto b = h.tick().command.goal_position;
+  EXPECT_EQ(a, b);
+}
+
+TEST(ObjectControl, StopsOnPlannerSilenceLostTrackAndDriverFault) {
+  {
+    Harness h({controller::parse_orientation_goal("B")});
+    h.planner_alive = false;
+    h.run(2000);
+    EXPECT_EQ(h.dut->stop_reason(), CS::STOP_PLANNER_SILENT) << h.log();
+  }
+  {
+    Harness h({controller::parse_orientation_goal("B")});
+    for (int i = 0; i < 60; ++i) h.tick();
+    controller::TickInput in;
+    in.now_utime = h.now + 16667;
+    fglcm::object_pose_t lost = *h.newest;
+    lost.utime = in.now_utime;
+    lost.tracking_state = fglcm::object_pose_t::STATE_LOST;
+    in.pose = lost;
+    in.status = h.status();
+    in.status->utime = in.now_utime;
+    EXPECT_TRUE(h.dut->tick(in).finished);
+    EXPECT_EQ(h.dut->stop_reason(), CS::STOP_LOST_TRACK);
+  }
+  {
+    Harness h({controller::parse_orientation_goal("B")});
+    for (int i = 0; i < 60; ++i) h.tick();
+    controller::TickInput in;
+    in.now_utime = h.now + 16667;
+    in.pose = h.newest;
+    in.status = h.status();
+    in.status->utime = in.now_utime;
+    in.status->driver_state = fglcm::hand_status_t::DRIVER_FAULT;
+    EXPECT_TRUE(h.dut->tick(in).finished);
+    EXPECT_EQ(h.dut->stop_reason(), CS::STOP_DRIVER_FAULT);
+  }
+}
+
+TEST(ObjectControl, StopsWhenTheObjectLeavesTheHand) {
+  Harness h({controller::parse_orientation_goal("B")});
+  for (int i = 0; i < 60; ++i) h.tick();
+  h.world.t.z() -= 0.08;  // it fell
+  h.run(100);
+  EXPECT_EQ(h.dut->stop_reason(), CS::STOP_DROP) << h.log();
+}
+
+TEST(ObjectControl, RejectsABadConfiguration) {
+  World w;
+  controller::ControlConfig cfg;
+  cfg.lambda = 2.0;
+  EXPECT_THROW(controller::ObjectControl(cfg, {controller::parse_orientation_goal("B")},
+                                         std::make_unique<FakeExecutor>(&w, 1.0, 0.0)),
+               std::invalid_argument);
+  EXPECT_THROW(controller::ObjectControl({}, {}, std::make_unique<FakeExecutor>(&w, 1.0, 0.0)), std::invalid_argument);
+}
+
+}  // namespace
