@@ -61,6 +61,18 @@
         <geom type="box" rgba="0.55 0.55 0.6 1"/>
       </default>
     </default>
+    <!-- Held objects (scene files): collision pieces and the textured visual mesh. -->
+    <default class="object_collision">
+      <geom contype="3" conaffinity="3" condim="4" friction="0.6 0.005 0.0001" solref="0.004 1"
+            solimp="0.95 0.99 0.001" group="3" rgba="0.3 0.8 0.3 0.4"/>
+    </default>
+    <default class="object_visual">
+      <geom contype="0" conaffinity="0" group="1" mass="0"/>
+    </default>
+    <!-- The stand a scene's object starts on (a person's hand, in the lab); touches only the object. -->
+    <default class="stand">
+      <geom contype="2" conaffinity="2" condim="3" friction="0.6 0.005 0.0001" rgba="0.55 0.45 0.35 1"/>
+    </default>
   </default>
 
   <worldbody>

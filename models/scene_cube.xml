@@ -1,31 +1,25 @@
 <!--
-  Model Q holding the 50 mm lettered cube (80 g). Face letters (body frame of "object", same table as
-  fg/common/cube_faces.hpp): A = -z, B = +x, C = +y, D = -x, E = -y, F = +z. Textures come from the asset
-  command (make_assets) into assets/ next to this file in the build tree.
-  The object starts on a retractable pedestal (mocap body) at the rotary pair's pinch height; the driver
-  lowers the pedestal away once the hand has had time to grasp (sim_driver --pedestal-retract).
+  Model Q holding the 50 mm lettered cube. Face letters (body frame, fg/common/cube_faces.hpp): A = -z, B = +x,
+  C = +y, D = -x, E = -y, F = +z; identity orientation = face A down, F up.
+  Generated meshes and textures (make_assets) live in assets/ next to the copy of this file in the build
+  tree's models/ directory; this file includes assets/cube_assets.xml (meshes, texture, material) and
+  assets/cube_body.xml (mass properties, collision pieces, visual mesh).
+  The object starts on a stand (mocap body "pedestal") that the driver lowers away once the hand has had
+  time to grasp; the object's centre of mass starts at the rotary pair's pinch height minus about 4 mm.
 -->
 <mujoco model="scene_cube">
   <include file="model_q.xml"/>
   <compiler meshdir="assets" texturedir="assets"/>
-
-  <asset>
-    <texture name="cube_letters" type="cube" fileright="cube_B.png" fileleft="cube_D.png"
-             fileup="cube_C.png" filedown="cube_E.png" filefront="cube_F.png" fileback="cube_A.png"/>
-    <material name="cube_letters" texture="cube_letters" specular="0.2" shininess="0.3"/>
-  </asset>
+  <include file="assets/cube_assets.xml"/>
 
   <worldbody>
-    <body name="pedestal" mocap="true" pos="0 0 -0.150">
-      <geom name="pedestal" type="cylinder" size="0.015 0.040" pos="0 0 -0.040" contype="2"
-            conaffinity="2" condim="3" friction="0.6 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>
+    <geom name="floor" type="plane" size="0.4 0.4 0.01" pos="0 0 -0.32" class="stand" rgba="0.8 0.8 0.82 1"/>
+    <body name="pedestal" mocap="true" pos="0 0 -0.155">
+      <geom name="pedestal" class="stand" type="box" size="0.025 0.025 0.015" pos="0 0 -0.015"/>
     </body>
-
-    <body name="object" pos="0 0 -0.125">
+    <body name="object" pos="0 0 -0.130">
       <freejoint name="object"/>
-      <geom name="object_box" type="box" size="0.025 0.025 0.025" mass="0.080" contype="3"
-            conaffinity="3" condim="4" friction="0.6 0.005 0.0001" solref="0.004 1"
-            solimp="0.95 0.99 0.001" material="cube_letters"/>
+      <include file="assets/cube_body.xml"/>
     </body>
   </worldbody>
 </mujoco>

@@ -13,8 +13,58 @@ add_library(fg_sim
   src/watchdog.cpp
   src/mujoco_handlers.cpp
   src/hand_sim.cpp
+  src/grasp.cpp
 )
 add_library(fg::sim ALIAS fg_sim)
 target_include_directories(fg_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fg_sim PUBLIC mujoco::mujoco)
 target_compile_definitions(fg_sim PRIVATE FG_SIM_MODELS_DIR="${FG_SIM_MODELS_DIR}")
+
+# --- asset pipeline --------------------------------------------------------------------------------------
+add_library(fg_sim_assets
+  assets/src/mesh.cpp
+  assets/src/convex_hull.cpp
+  assets/src/voxels.cpp
+  assets/src/decompose.cpp
+  assets/src/textures.cpp
+  assets/src/object_assets.cpp
+)
+add_library(fg::sim_assets ALIAS fg_sim_assets)
+target_include_directories(fg_sim_assets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/assets/include)
+target_link_libraries(fg_sim_assets PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+  opencv_imgcodecs PRIVATE assimp::assimp fg::common)
+
+add_executable(make_assets apps/make_assets_main.cpp)
+target_link_libraries(make_assets PRIVATE fg_sim_assets CLI11::CLI11)
+
+set(FG_BUNNY_VERSION 1.0.1)
+set(FG_NPM_PREFIX ${CMAKE_BINARY_DIR}/npm)
+set(FG_BUNNY_MODULE ${FG_NPM_PREFIX}/node_modules/bunny/index.js)
+find_program(FG_NPM npm)
+add_custom_command(
+  OUTPUT ${FG_BUNNY_MODULE}
+  COMMAND ${CMAKE_COMMAND} -DNPM=${FG_NPM} -DPREFIX=${FG_NPM_PREFIX} -DVERSION=${FG_BUNNY_VERSION}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/fetch_bunny.cmake
+  COMMENT "Fetching the npm package bunny@${FG_BUNNY_VERSION}"
+  VERBATIM)
+
+file(GLOB FG_MODEL_XML CONFIGURE_DEPENDS ${FG_SOURCE_DIR}/models/*.xml)
+set(FG_ASSETS_STAMP ${FG_SIM_MODELS_DIR}/assets/objects.json)
+add_custom_command(
+  OUTPUT ${FG_ASSETS_STAMP}
+  COMMAND make_assets --out ${FG_SIM_MODELS_DIR} --models-src ${FG_SOURCE_DIR}/models
+          --bunny-module ${FG_BUNNY_MODULE} --optional bunny
+  DEPENDS make_assets ${FG_MODEL_XML} ${FG_BUNNY_MODULE}
+  COMMENT "Building simulation assets into ${FG_SIM_MODELS_DIR}"
+  VERBATIM)
+add_custom_target(fg_assets ALL DEPENDS ${FG_ASSETS_STAMP})
+
+# --- offscreen rendering ---------------------------------------------------------------------------------
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+add_library(fg_sim_render render/src/offscreen_renderer.cpp)
+target_include_directories(fg_sim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)
+target_link_libraries(fg_sim_render PUBLIC mujoco::mujoco PRIVATE OpenGL::EGL)
+
+add_executable(sim_render apps/sim_render_main.cpp)
+target_link_libraries(sim_render PRIVATE fg_sim fg_sim_render CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+add_dependencies(sim_render fg_assets)

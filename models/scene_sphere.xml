@@ -1,0 +1,24 @@
+<!--
+  Model Q holding the 55 mm textured sphere (bands and spots so that its rotation is visible).
+  Generated meshes and textures (make_assets) live in assets/ next to the copy of this file in the build
+  tree's models/ directory; this file includes assets/sphere_assets.xml (meshes, texture, material) and
+  assets/sphere_body.xml (mass properties, collision pieces, visual mesh).
+  The object starts on a stand (mocap body "pedestal") that the driver lowers away once the hand has had
+  time to grasp; the object's centre of mass starts at the rotary pair's pinch height minus about 4 mm.
+-->
+<mujoco model="scene_sphere">
+  <include file="model_q.xml"/>
+  <compiler meshdir="assets" texturedir="assets"/>
+  <include file="assets/sphere_assets.xml"/>
+
+  <worldbody>
+    <geom name="floor" type="plane" size="0.4 0.4 0.01" pos="0 0 -0.32" class="stand" rgba="0.8 0.8 0.82 1"/>
+    <body name="pedestal" mocap="true" pos="0 0 -0.1575">
+      <geom name="pedestal" class="stand" type="box" size="0.025 0.025 0.015" pos="0 0 -0.015"/>
+    </body>
+    <body name="object" pos="0 0 -0.130">
+      <freejoint name="object"/>
+      <include file="assets/sphere_body.xml"/>
+    </body>
+  </worldbody>
+</mujoco>
