@@ -180,9 +180,9 @@ int do_main(int argc, char** argv) {
     }
     prev = r.state;
     if (verbose) {
-      std::printf("frame=%d state=%s err_mm=%.3f err_deg=%.3f q=%.3f inl=%d occ=%d ncc=%.2f res_mm=%.2f ms=%.3f\n", k,
+      std::printf("frame=%d state=%s err_mm=%.3f err_deg=%.3f q=%.3f smp=%d inl=%d occ=%d ncc=%.2f res_mm=%.2f ms=%.3f\n", k,
                   fg::tracker_sim::to_string(r.state), err_mm.empty() ? -1.0 : err_mm.back(),
-                  err_deg.empty() ? -1.0 : err_deg.back(), r.quality, r.n_inliers, r.n_occluded, r.colour_ncc,
+                  err_deg.empty() ? -1.0 : err_deg.back(), r.quality, r.n_samples, r.n_inliers, r.n_occluded, r.colour_ncc,
                   r.residual_mm, ms_total);
     }
     if (!frames_dir.empty() && k % frame_every == 0) {

@@ -1,9 +1,12 @@
 // Render-and-compare pose tracker (see tracker.hpp).
 #include "fg/tracker_sim/tracker.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 
@@ -30,14 +33,14 @@ bool is_rigid(const Eigen::Isometry3d& T) {
   return (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0;
 }
 
-// Left-multiplied update exp(xi) * T with xi = (omega, v) in the camera frame.
+// Update with xi = (omega, v) in camera axes, rotating about the object's origin (not the camera's: that
+// would couple every rotation with a 0.4 m lever arm and condition the system badly).
 Eigen::Isometry3d apply_update(const Vector6d& xi, const Eigen::Isometry3d& T) {
   const Eigen::Vector3d w = xi.head<3>();
   const double angle = w.norm();
-  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-  if (angle > 1e-12) D.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-  D.translation() = xi.tail<3>();
-  Eigen::Isometry3d out = D * T;
+  Eigen::Isometry3d out = T;
+  if (angle > 1e-12) out.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * T.linear();
+  out.translation() = T.translation() + xi.tail<3>();
   // Re-orthonormalise so rounding never accumulates.
   out.linear() = Eigen::Quaterniond(out.linear()).normalized().toRotationMatrix();
   return out;
@@ -204,7 +207,7 @@ void PoseTracker::sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& r
 void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, double bg_gate, bool use_colour,
                              const RgbdFrame& frame, Stats& st) const {
   const Eigen::Matrix3f R = T_C_O.linear().cast<float>();
-  const Eigen::Vector3f t = T_C_O.translation().cast<float>();
+  const Eigen::Vector3f t = T_C_O.translation().cast<float>();  // also the centre of rotation
   const auto fx = static_cast<float>(cam_.fx);
   const auto fy = static_cast<float>(cam_.fy);
   const auto cx = static_cast<float>(cam_.cx);
@@ -261,9 +264,11 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
     } else {
       ++st.outliers;
     }
+    if (ar > 3.0F * huber_d) continue;  // far outliers (silhouette, contact pads) get no say at all
     const float w = (ar < huber_d ? 1.0F : huber_d / ar) * wd;
     Eigen::Matrix<float, 6, 1> J;
-    twist_row(p, n, J);
+    const Eigen::Vector3f arm = p - t;
+    twist_row(arm, n, J);
     H.noalias() += (J * (w * J.transpose())).cast<double>();
     g.noalias() += (J * (w * r)).cast<double>();
 
@@ -290,7 +295,7 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
       const float rc = I[c] - (a[c] * s.colour[c] + b[c]);
       const float arc = std::abs(rc);
       const float w2 = (arc < huber_c ? 1.0F : huber_c / arc) * wc * s.colour_weight;
-      twist_row(p, G, J);
+      twist_row(arm, G, J);
       H.noalias() += (J * (w2 * J.transpose())).cast<double>();
       g.noalias() += (J * (w2 * rc)).cast<double>();
     }
@@ -328,13 +333,33 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
         bias_[c] = std::clamp(mi - a * mm, -80.0, 80.0);
       }
     }
+    if (std::getenv("FG_TRACKER_DEBUG") != nullptr)
+      std::fprintf(stderr, "it=%d inl=%d out=%d miss=%d occ=%d hole=%d outside=%d n=%zu\n", it, st.inliers, st.outliers,
+                   st.misses, st.occluded, st.holes, st.outside, samples_.size());
     if (it == iterations) break;  // final pass only measures
     if (st.inliers + st.outliers < 12) break;
     Matrix6d H = st.H;
+    Vector6d gvec = st.g;
+    // Weak motion prior toward the start pose (the prediction): directions the images cannot see (a smooth
+    // object's spin in depth) stay where the motion model put them instead of following noise.
+    const Eigen::AngleAxisd dr(T.linear() * start.linear().transpose());
+    const Eigen::Vector3d dw = dr.angle() * dr.axis();
+    const Eigen::Vector3d dt = T.translation() - start.translation();
+    for (int k = 0; k < 3; ++k) {
+      H(k, k) += cfg_.prior_rotation;
+      H(k + 3, k + 3) += cfg_.prior_translation;
+    }
+    gvec.head<3>() += cfg_.prior_rotation * dw;
+    gvec.tail<3>() += cfg_.prior_translation * dt;
     const double lambda = cfg_.damping * H.diagonal().maxCoeff() + 1e-9;
     H.diagonal().array() += lambda;
-    const Vector6d xi = H.ldlt().solve(-st.g);
+    const Vector6d xi = H.ldlt().solve(-gvec);
     if (!xi.allFinite()) break;
+    if (std::getenv("FG_TRACKER_DEBUG") != nullptr) {
+      Eigen::SelfAdjointEigenSolver<Matrix6d> es(st.H);
+      std::fprintf(stderr, "  xi=%g %g %g | %g %g %g  eig=%g..%g\n", xi[0], xi[1], xi[2], xi[3], xi[4], xi[5],
+                   es.eigenvalues()[0], es.eigenvalues()[5]);
+    }
     // Clamp a single step (protects against a degenerate system).
     Vector6d step = xi;
     const double rot = step.head<3>().norm();

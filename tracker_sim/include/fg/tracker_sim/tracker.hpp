@@ -41,6 +41,8 @@ struct TrackerConfig {
   double blur_sigma_px = 1.2;        // Gaussian blur of the observed grey image before gradients, px
   double ambient = 0.45;             // assumed ring-light shading (the camera's model)
   double diffuse = 0.55;
+  double prior_rotation = 3e3;       // motion-prior stiffness on rotation, 1/rad^2 (in depth-weight units)
+  double prior_translation = 1e4;    // motion-prior stiffness on translation, 1/m^2
   double damping = 1e-6;             // Levenberg damping relative to the Hessian diagonal
   int roi_margin_px = 18;            // read-out margin around the predicted object, px
   double inlier_m = 0.003;           // |point-to-plane| below this counts as support
