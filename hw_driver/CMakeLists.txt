@@ -32,3 +32,17 @@ add_library(fg_hw_driver STATIC
 add_library(fg::hw_driver ALIAS fg_hw_driver)
 target_link_libraries(fg_hw_driver PUBLIC fg_dxl nlohmann_json::nlohmann_json)
 target_compile_definitions(fg_hw_driver PUBLIC FG_HW_DRIVER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+
+# The driver process (needs the foundation's common library and message types).
+if(TARGET fg::common)
+  add_executable(hw_driver apps/hw_driver_main.cpp)
+  target_link_libraries(hw_driver PRIVATE fg_hw_driver fg::common CLI11::CLI11)
+endif()
+
+# Bench: bus time per cycle from the bytes on the wire, and the sustained rate against the virtual bus.
+add_executable(hw_driver_bench apps/hw_driver_bench_main.cpp)
+target_link_libraries(hw_driver_bench PRIVATE fg_hw_driver fg_dxl_virtual CLI11::CLI11)
+
+# A stand-alone virtual servo bus (first-order plant) on a pty, for trying hw_driver without hardware.
+add_executable(virtual_servo_bus apps/virtual_servo_bus_main.cpp)
+target_link_libraries(virtual_servo_bus PRIVATE fg_dxl_virtual CLI11::CLI11)

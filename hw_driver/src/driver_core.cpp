@@ -207,6 +207,7 @@ void HandDriver::start(Clock::time_point now) {
   bus_.set_return_delay(cfg_.return_delay_us * 1e-6);
   bus_.set_margin(margin);
   absorb_events();
+  bus_.take_wire_bytes();  // start-up traffic is not a cycle's
   last_cycle_time_ = now;
   if (status_.state != DriverState::kFault) status_.state = DriverState::kStarting;
   report("started: " + std::to_string(kNumMotors) + " servos configured, bus watchdog " +
