@@ -13,3 +13,19 @@ add_library(fg_controller src/goal.cpp src/object_control.cpp)
 add_library(fg::controller ALIAS fg_controller)
 target_include_directories(fg_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fg_controller PUBLIC fg::modes_api fg::common fg::lcmtypes PRIVATE fg::planner)
+
+# Scoring from the LCM log with simulator truth (summary.json, trajectory plot and table).
+add_library(fg_scoring src/scoring.cpp)
+add_library(fg::scoring ALIAS fg_scoring)
+target_include_directories(fg_scoring PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fg_scoring PUBLIC fg::controller fg::common nlohmann_json::nlohmann_json PRIVATE ${OpenCV_LIBS})
+add_executable(score_run tools/score_run_main.cpp)
+target_link_libraries(score_run PRIVATE fg::scoring CLI11::CLI11)
+
+# The controller process needs the Model Q mode library (modes/).
+if(TARGET fg_modes AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/modes/include/fg/modes/model_q_modes.hpp)
+  add_executable(controller controller_main.cpp)
+  target_link_libraries(controller PRIVATE fg::controller fg::modes CLI11::CLI11)
+else()
+  message(STATUS "controller: the mode library (controller/modes) is not ready; the controller process is not built")
+endif()

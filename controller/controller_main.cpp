@@ -1,0 +1,293 @@
+// The controller process: Alg. 3 ObjectControl at a fixed 60 Hz, aligned with tracker frames.
+//
+// Subscribes OBJECT_POSE (tracker), HAND_STATUS (driver) and PLAN (planner); publishes HAND_COMMAND,
+// PLAN_REQUEST, CONTROLLER_STATUS and HEALTH. It never subscribes to SIM_TRUTH. Runs in real time or as
+// a lockstep participant (--clock sim). Writes <out>/controller_result.json when it finishes, stops, or
+// is interrupted.
+//
+// Exit codes: 0 task done (or interrupted by a signal), 1 the task stopped before its goal,
+// 2 bad flags or configuration, 3 the bus could not be opened.
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "fg/common/bus.hpp"
+#include "fg/common/channels.hpp"
+#include "fg/common/clock.hpp"
+#include "fg/common/config.hpp"
+#include "fg/common/health.hpp"
+#include "fg/common/log.hpp"
+#include "fg/common/safe_subscriber.hpp"
+#include "fg/common/shutdown.hpp"
+#include "fg/controller/goal.hpp"
+#include "fg/controller/object_control.hpp"
+#include "fg/modes/model_q_modes.hpp"
+#include "fglcm/hand_command_t.hpp"
+
+namespace {
+using namespace fg;
+using CS = fglcm::controller_status_t;
+
+struct Options {
+  std::string lcm_url;
+  std::string clock = "real";
+  std::string object = "cube";
+  std::string start = "A";
+  std::string goal = "B";
+  std::string sequence;
+  std::string position;
+  std::string out;
+  int64_t seed = 1;
+  double rate_hz = channels::kControlRateHz;
+};
+
+void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
+  b.add("rho", &c.rho, "modal transition threshold, rad");
+  b.add("planner_step_deg", &c.planner_step_deg, "planner enumeration step, deg");
+  b.add("variant", &c.variant, "planner variant: 1 fast, 0 paper");
+  b.add("sigma_rz_deg", &c.sigma_rz_deg, "initial yaw action size, deg");
+  b.add("sigma_rx_deg", &c.sigma_rx_deg, "initial roll action size, deg");
+  b.add("sigma_min_deg", &c.sigma_min_deg, "smallest adaptive sigma_R, deg");
+  b.add("sigma_max_deg", &c.sigma_max_deg, "largest adaptive sigma_R, deg");
+  b.add("lambda", &c.lambda, "sigma_R update interpolant, 0..1");
+  b.add("min_action_deg", &c.min_action_deg, "plan rotations below this are skipped, deg");
+  b.add("tau_r_deg", &c.tau_r_deg, "goal orientation threshold, deg");
+  b.add("paper_distance", &c.paper_distance, "use the paper's dist_R for the goal test (default geodesic)");
+  b.add("tau_t_mm", &c.tau_t_mm, "goal position threshold, mm");
+  b.add("recovery_tau_mm", &c.recovery_tau_mm, "recovery threshold tau_T from T_center, mm");
+  b.add("sigma_t_mm", &c.sigma_t_mm, "translation step, mm");
+  b.add("center_from_grasp", &c.center_from_grasp, "T_center = position after the grasp");
+  b.add("center_x", &c.center_x, "T_center x if not from the grasp, m");
+  b.add("center_y", &c.center_y, "T_center y, m");
+  b.add("center_z", &c.center_z, "T_center z, m");
+  b.add("pose_stale_ms", &c.pose_stale_ms, "stop when the newest pose is older, ms");
+  b.add("status_stale_ms", &c.status_stale_ms, "stop when the motor status is older, ms");
+  b.add("plan_timeout_ms", &c.plan_timeout_ms, "stop when no plan reply within, ms");
+  b.add("settle_ms", &c.settle_ms, "wait after an action before measuring it, ms");
+  b.add("drop_distance_mm", &c.drop_distance_mm, "estimate this far from T_center = dropped, mm");
+  b.add("task_timeout_s", &c.task_timeout_s, "task time limit, s (stack time)");
+  b.add("startup_timeout_s", &c.startup_timeout_s, "time to get a first pose and status, s");
+  b.add("max_actions", &c.max_actions, "action limit");
+}
+
+// Poses are usable once their publish time has passed in stack time (the tracker's latency).
+class PoseQueue {
+ public:
+  void push(const fglcm::object_pose_t& p) {
+    q_.push_back(p);
+    if (q_.size() > 64) q_.pop_front();
+  }
+  std::optional<fglcm::object_pose_t> newest_usable(int64_t now) {
+    while (!q_.empty() && q_.front().utime <= now) {
+      newest_ = q_.front();
+      q_.pop_front();
+    }
+    return newest_;
+  }
+
+ private:
+  std::deque<fglcm::object_pose_t> q_;
+  std::optional<fglcm::object_pose_t> newest_;
+};
+
+void write_result(const std::string& out_dir, const Options& o, const controller::ObjectControl& ctl,
+                  const nlohmann::json& config, double elapsed_s, int64_t overruns, int64_t rejected) {
+  if (out_dir.empty()) return;
+  const auto& s = ctl.last_status();
+  nlohmann::json j;
+  j["object"] = o.object;
+  j["start"] = o.start;
+  j["goal"] = o.sequence.empty() ? o.goal : o.sequence;
+  j["phase"] = controller::phase_name(ctl.phase());
+  j["success"] = ctl.succeeded();
+  j["reason"] = ctl.succeeded() ? "goal reached" : std::string(controller::stop_reason_name(ctl.stop_reason())) +
+                                                       (ctl.stop_text().empty() ? "" : ": " + ctl.stop_text());
+  j["goals_reached"] = ctl.goals_reached();
+  j["est_err_deg"] = s.err_rot_geodesic * 180.0 / M_PI;
+  j["est_pos_err_mm"] = s.err_pos * 1e3;
+  j["elapsed_s"] = elapsed_s;
+  j["plan_time_s"] = ctl.plan_time_total_s();
+  j["plans"] = ctl.plan_replies();
+  j["n_actions"] = s.n_actions;
+  j["n_regrasps"] = s.n_regrasps;
+  j["n_recoveries"] = s.n_recoveries;
+  j["overruns"] = overruns;
+  j["messages_rejected"] = rejected;
+  j["seed"] = o.seed;
+  j["config"] = config;
+  std::filesystem::create_directories(out_dir);
+  const std::string path = out_dir + "/controller_result.json";
+  std::ofstream f(path + ".tmp");
+  f << j.dump(2) << "\n";
+  f.close();
+  std::filesystem::rename(path + ".tmp", path);
+  FG_LOG_INFO("wrote %s", path.c_str());
+}
+
+int do_main(int argc, char** argv) {
+  log::set_process_name("controller");
+  Options o;
+  controller::ControlConfig cfg;
+  modes::ModelQModesConfig mode_cfg;
+  ConfigBinder binder;
+  bind_config(binder, cfg);
+  CLI::App app{"Alg. 3 ObjectControl at a fixed rate over LCM"};
+  app.add_option("--lcm-url", o.lcm_url, "LCM URL (default $LCM_DEFAULT_URL or udpm ttl=0)");
+  app.add_option("--clock", o.clock, "real | sim (lockstep participant)")->check(CLI::IsMember({"real", "sim"}));
+  app.add_option("--object", o.object, "object name (for the result file)");
+  app.add_option("--start", o.start, "start face or w,x,y,z (for the result file; sim_driver places it)");
+  app.add_option("--goal", o.goal, "goal: face A-F or w,x,y,z");
+  app.add_option("--sequence", o.sequence, "sequence of faces, e.g. F,A,B,C,D,E,F (overrides --goal)");
+  app.add_option("--position", o.position, "goal position x,y,z in m (translated last)");
+  app.add_option("--out", o.out, "folder for controller_result.json");
+  app.add_option("--seed", o.seed, "seed (recorded only; the controller is deterministic)");
+  app.add_option("--rate", o.rate_hz, "control rate, Hz")->check(CLI::Range(1.0, 1000.0));
+  binder.add_to_cli(app);
+  try {
+    app.parse(argc, argv);
+    binder.apply_file();
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const ConfigError& e) {
+    FG_LOG_ERROR("%s", e.what());
+    return 2;
+  }
+
+  std::vector<controller::Goal> goals;
+  std::unique_ptr<controller::ObjectControl> ctl;
+  try {
+    goals = o.sequence.empty() ? std::vector<controller::Goal>{controller::parse_orientation_goal(o.goal)}
+                               : controller::parse_face_sequence(o.sequence);
+    if (!o.position.empty()) goals.back().position = controller::parse_position(o.position);
+    ctl = std::make_unique<controller::ObjectControl>(cfg, goals, modes::make_model_q_executor(mode_cfg));
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("bad task: %s", e.what());
+    return 2;
+  }
+
+  install_shutdown_handlers();
+  std::unique_ptr<Bus> bus;
+  try {
+    bus = std::make_unique<Bus>(o.lcm_url);
+  } catch (const BusError& e) {
+    FG_LOG_ERROR("%s", e.what());
+    return 3;
+  }
+  SafeSubscriber<fglcm::object_pose_t> pose_sub(*bus, channels::kObjectPose);
+  SafeSubscriber<fglcm::hand_status_t> status_sub(*bus, channels::kHandStatus);
+  SafeSubscriber<fglcm::plan_t> plan_sub(*bus, channels::kPlan);
+  PoseQueue poses;
+  pose_sub.set_callback([&](const fglcm::object_pose_t& p) { poses.push(p); });
+  std::optional<fglcm::plan_t> reply;
+  plan_sub.set_callback([&](const fglcm::plan_t& p) { reply = p; });
+  HealthReporter health(*bus, fglcm::health_t::PROC_CONTROLLER);
+
+  TickSourceOptions to;
+  to.mode = parse_clock_mode(o.clock);
+  to.rate_hz = o.rate_hz;
+  to.participant = fglcm::health_t::PROC_CONTROLLER;
+  auto ticks = make_tick_source(*bus, to);
+  FG_LOG_INFO("running at %.0f Hz, clock %s, %zu goal(s), bus %s", o.rate_hz, o.clock.c_str(), goals.size(),
+              bus->url().c_str());
+
+  int64_t seq = 0;
+  int64_t first_utime = -1;
+  auto last_progress = std::chrono::steady_clock::now() - std::chrono::seconds(2);
+  fg::TickSource::Tick tick;
+  bool interrupted = false;
+  int64_t last_request_id = -1;
+  while (true) {
+    if (!ticks->next(&tick)) {
+      interrupted = shutdown_requested();
+      if (!interrupted) {
+        FG_LOG_ERROR("stopping: %s", ticks->stop_reason().c_str());
+        ctl->request_stop(CS::STOP_DRIVER_FAULT, ticks->stop_reason());
+      } else {
+        ctl->request_stop(CS::STOP_USER, "interrupted");
+      }
+      break;
+    }
+    if (first_utime < 0) first_utime = tick.utime;
+    controller::TickInput in;
+    in.now_utime = tick.utime;
+    in.pose = poses.newest_usable(tick.utime);
+    if (status_sub.has_message()) in.status = status_sub.latest();
+    if (reply && reply->request_id == last_request_id) in.plan = reply;
+    reply.reset();
+
+    auto out = ctl->tick(in);
+    for (const auto& e : out.events) FG_LOG_INFO("%s", e.c_str());
+    if (out.send_command) {
+      fglcm::hand_command_t cmd{};
+      cmd.utime = tick.utime;
+      cmd.seq = seq++;
+      for (int i = 0; i < modes::kNumMotors; ++i) {
+        cmd.goal_position[i] = out.command.goal_position[i];
+        cmd.torque_enable[i] = out.command.torque_enable[i];
+        cmd.current_limit[i] = out.command.current_limit[i];
+        cmd.profile_velocity[i] = out.command.profile_velocity[i];
+      }
+      bus->publish(channels::kHandCommand, cmd);
+    }
+    if (out.plan_request) {
+      out.plan_request->utime = tick.utime;
+      last_request_id = out.plan_request->request_id;
+      bus->publish(channels::kPlanRequest, *out.plan_request);
+      if (ticks->lockstep()) {
+        // Planning takes no simulated time: hold this tick until the reply is in (bounded in wall time).
+        const auto deadline = std::chrono::steady_clock::now() +
+                              std::chrono::microseconds(static_cast<int64_t>(cfg.plan_timeout_ms * 1e3));
+        while (!(reply && reply->request_id == last_request_id) && std::chrono::steady_clock::now() < deadline &&
+               !shutdown_requested()) {
+          ticks->service(std::chrono::milliseconds(5));
+        }
+      }
+    }
+    out.status.overruns = ticks->overruns();
+    bus->publish(channels::kControllerStatus, out.status);
+    const int64_t rejected = pose_sub.rejected() + status_sub.rejected() + plan_sub.rejected();
+    health.set_counts(pose_sub.accepted() + status_sub.accepted() + plan_sub.accepted(), rejected, ticks->overruns());
+    if (ctl->phase() == CS::PHASE_STOPPED) {
+      health.set(fglcm::health_t::SEV_FAULT, ctl->stop_reason(), ctl->stop_text());
+    }
+    health.tick(tick.utime);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_progress >= std::chrono::seconds(1) || out.finished) {
+      last_progress = now;
+      std::fprintf(stderr, "progress phase=%s goal=%d/%zu err=%.1fdeg pos_err=%.1fmm actions=%lld t=%.1fs\n",
+                   controller::phase_name(ctl->phase()), out.status.goal_index + 1, goals.size(),
+                   out.status.err_rot_geodesic * 180.0 / M_PI, out.status.err_pos * 1e3,
+                   static_cast<long long>(out.status.n_actions), (tick.utime - first_utime) * 1e-6);
+      std::fflush(stderr);
+    }
+    ticks->done();
+    if (out.finished) break;
+  }
+  ticks->leave();
+  const double elapsed = first_utime < 0 ? 0.0 : (ticks->now_utime() - first_utime) * 1e-6;
+  const int64_t rejected = pose_sub.rejected() + status_sub.rejected() + plan_sub.rejected();
+  nlohmann::json config = binder.to_json();
+  write_result(o.out, o, *ctl, config, elapsed, ticks->overruns(), rejected);
+  FG_LOG_INFO("%s: %s", controller::phase_name(ctl->phase()),
+              ctl->succeeded() ? "goal reached" : controller::stop_reason_name(ctl->stop_reason()));
+  if (ctl->succeeded() || interrupted) return 0;
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return do_main(argc, argv);
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("fatal: %s", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,58 @@
+// Scoring a run from its LCM log, with simulator truth: the only place outside tracker_sim's renderer
+// where SIM_TRUTH is read. Produces summary.json's figures, the trajectory table and plots.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "fg/controller/goal.hpp"
+
+namespace fg::controller {
+
+struct TrajectorySample {
+  double t = 0.0;                   // s since the first controller status
+  Eigen::Quaterniond truth_r;       // simulator truth
+  Eigen::Vector3d truth_t;
+  bool has_estimate = false;
+  Eigen::Quaterniond est_r;         // newest tracker estimate at that time
+  Eigen::Vector3d est_t;
+  int8_t phase = 0;                 // controller_status_t.PHASE_*
+  int8_t mode = 0;                  // plan_t.MODE_*
+  int goal_index = 0;
+};
+
+struct GoalResult {
+  std::string label;
+  bool reached = false;             // the controller declared it reached
+  double reached_t = -1.0;          // s
+  double err_deg = -1.0;            // truth geodesic error to the goal when reached (or at the end), deg
+};
+
+struct Score {
+  std::vector<TrajectorySample> samples;  // at the controller's rate
+  std::vector<GoalResult> goals;
+  double final_err_deg = -1.0;      // truth error to the last goal at the end, deg
+  double final_pos_err_mm = -1.0;   // to the position goal if any, else drift from the grasp position, mm
+  double tracker_err_deg = -1.0;    // median estimate-vs-truth angle (at capture time), deg
+  double tracker_err_mm = -1.0;     // median estimate-vs-truth distance, mm
+  double total_time_s = 0.0;        // stack time from the first to the last controller status, s
+  bool dropped = false;             // truth says the object fell
+  int64_t n_truth = 0, n_poses = 0, n_status = 0;
+  int64_t n_actions = 0, n_regrasps = 0, n_recoveries = 0, overruns = 0;
+  int8_t last_phase = 0, stop_reason = 0;
+};
+
+// Reads the log and scores it against the goals (in order). Throws std::runtime_error if the log cannot be
+// read.
+Score score_log(const std::string& log_path, const std::vector<Goal>& goals);
+
+// Writes a PNG of roll/pitch/yaw (deg) and x/y/z (mm) against time, truth solid and estimate dotted, the
+// active mode shaded (as the paper's Fig. 8). Returns false if it could not write.
+bool plot_trajectory(const Score& s, const std::string& png_path, const std::string& title);
+bool write_trajectory_csv(const Score& s, const std::string& csv_path);
+
+}  // namespace fg::controller

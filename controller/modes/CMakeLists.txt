@@ -1,0 +1,22 @@
+# fg::modes: the Model Q's safe modes (the paper's robot.mode_action()), a non-blocking executor stepped at
+# the control rate from motor status and pose estimates only.
+#   fg_modes       pure library used by the controller
+#   fg_modes_sim   in-process lockstep rig (HandSim + executor + tracker-like pose noise) for tools/tests
+#   mode_characterize   per-mode displacement, acceptance suites and the Fig. 7 regrasp characterization
+add_library(fg_modes
+  src/pose_tracker.cpp
+  src/model_q_executor.cpp
+  src/model_q_modes.cpp
+)
+add_library(fg::modes ALIAS fg_modes)
+target_include_directories(fg_modes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fg_modes PUBLIC Eigen3::Eigen)
+
+if(TARGET fg_sim)
+  add_library(fg_modes_sim
+    sim/src/sim_rig.cpp
+  )
+  add_library(fg::modes_sim ALIAS fg_modes_sim)
+  target_include_directories(fg_modes_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim/include)
+  target_link_libraries(fg_modes_sim PUBLIC fg::modes fg::sim mujoco::mujoco)
+endif()

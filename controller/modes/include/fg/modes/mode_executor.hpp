@@ -1,0 +1,78 @@
+// The contract between the controller (Alg. 3 ObjectControl) and the mode library (the paper's
+// robot.mode_action()): execute ONE modal action on the Model Q as a non-blocking state machine stepped
+// once per control tick. Inputs are only what the real robot has: the tracker's pose estimate and the
+// motor-level status the Dynamixel servos report. Never simulator truth.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Geometry>
+
+namespace fg::modes {
+
+inline constexpr int kNumMotors = 4;  // hand_command_t order: 0 rotary-pair differential, 1 finger 3,
+                                      // 2 finger 4, 3 palm rotary joint
+
+// What the servos report (from hand_status_t).
+struct MotorStatus {
+  int64_t utime = 0;                            // stack time of the bus read, us
+  std::array<double, kNumMotors> position{};    // rad
+  std::array<double, kNumMotors> velocity{};    // rad/s
+  std::array<double, kNumMotors> current{};     // A
+  std::array<int8_t, kNumMotors> hardware_error{};
+  bool driver_ok = false;                       // driver_state == DRIVER_OK (or STARTING before the first command)
+};
+
+// The tracker's estimate (from object_pose_t), hand frame.
+struct PoseEstimate {
+  int64_t capture_utime = 0;                    // us
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  double quality = 0.0;                         // 0..1
+  bool valid = false;                           // tracking_state == TRACKING
+};
+
+// What to send (to hand_command_t).
+struct MotorCommand {
+  std::array<double, kNumMotors> goal_position{};     // rad
+  std::array<bool, kNumMotors> torque_enable{};
+  std::array<double, kNumMotors> current_limit{};     // A, 0 = driver default
+  std::array<double, kNumMotors> profile_velocity{};  // rad/s, 0 = driver default
+};
+
+// The modes (values equal plan_t::MODE_*).
+enum class Mode : int8_t { kNone = 0, kRotZ = 1, kRotX = 2, kTransY = 3, kTransZ = 4 };
+
+struct Action {
+  Mode mode = Mode::kNone;
+  double magnitude = 0.0;  // signed: rad for rotations (about hand z / x), m for translations (along y / z)
+};
+
+enum class Status { kRunning, kDone, kFailed };
+
+struct StepResult {
+  Status status = Status::kRunning;
+  MotorCommand command;     // always filled: the command to publish this tick
+  std::string phase;        // human-readable sub-phase, e.g. "yaw: regrasp 3-4 close"
+  std::string failure;      // why, when status == kFailed
+};
+
+class ModeExecutor {
+ public:
+  virtual ~ModeExecutor() = default;
+  // From an open hand with the object placed between the fingers: take the canonical grasp.
+  virtual void begin_grasp(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) = 0;
+  // Begin one modal action from the current (held) state.
+  virtual void begin_action(const Action& action, int64_t utime, const PoseEstimate& pose,
+                            const MotorStatus& motors) = 0;
+  // One control tick: returns the command to publish and whether the grasp/action is done.
+  virtual StepResult step(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) = 0;
+  // Hold the current grasp still (used when the controller stops safely).
+  virtual MotorCommand hold(const MotorStatus& motors) const = 0;
+  // Finger-gait regrasps performed so far (hand-overs between the opposing pairs).
+  virtual int64_t regrasps() const = 0;
+};
+
+}  // namespace fg::modes

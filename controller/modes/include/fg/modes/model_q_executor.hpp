@@ -1,0 +1,226 @@
+// The Model Q's safe modes (the paper's robot.mode_action(), section VI.2) as a non-blocking state
+// machine: yaw by the palm rotary joint with "slip to square" finger-gait regrasps between the opposing
+// pairs, roll by a gravity-swing ratchet on a low-torsion pinch axle, y and z translation by fingers 3-4,
+// plus the initial grasp and the settle step. Inputs are the tracker's pose estimate and motor status
+// only; nothing here knows about a simulator.
+//
+// Grasp states (fingers 1-2 = the rotary pair on the palm joint, fingers 3-4 = the individually driven
+// pair):
+//   pair     1-2 pinch, 3-4 open. "Settled" when the centre of mass hangs settle_drop below the pinch axle
+//            (the state yaw runs from); "hanging" after a roll swing (centre of mass swing_radius below).
+//   fingers  3-4 hold, 1-2 open: the palm can turn freely; 3-4 place the object by feedback (tendon sum
+//            lifts it, tendon difference shifts it in y).
+//   both     all four fingers hold (the end state of a translation).
+//
+// Yaw: with 1-2 pinching, the object turns with the palm (continuous within +-palm_limit). Past the limit
+// the object is handed to 3-4 at the palm limit, slips on 3-4's moderate-friction pads into the next
+// square pose (for objects with square faces), the palm returns to the measured yaw residual while 3-4
+// hold its height, 1-2 close squarely, 3-4 open; the remaining yaw comes from the palm, by feedback.
+// Roll: 3-4 take the object, 1-2 open, 3-4 put the centre of mass swing_radius from where the pinch axle
+// will be, in the direction whose fall toward straight-below-the-axle is the wanted roll; 1-2 pinch
+// lightly; 3-4 open slowly and gravity swings the object on the nearly frictionless axle until its centre
+// of mass hangs below it. Large rolls are split into several swings of at most roll_max_step.
+// Translation: 3-4 take the object, 1-2 open, 3-4 move the centre of mass by the step (feedback), 1-2
+// re-pinch (both pairs hold).
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <string>
+
+#include "fg/modes/mode_executor.hpp"
+#include "fg/modes/pose_tracker.hpp"
+
+namespace fg::modes {
+
+// What the executor knows a priori about the object (from its CAD model, like the tracker).
+struct ObjectModel {
+  std::string name = "cube";
+  Eigen::Vector3d com_in_object = Eigen::Vector3d::Zero();  // centre of mass in the object frame, m
+  // Yaw symmetry of the faces the pairs grip: pi/2 for a cube (slip to square applies; the palm returns
+  // to the yaw residual modulo this), 0 for none (the palm returns to 0 after a regrasp).
+  double yaw_period = M_PI / 2.0;
+};
+
+struct GaitConfig {
+  // Rotary pair (motor 0, differential spool), rad of spool / A / rad/s.
+  double pair_open = -0.20;          // slack tendon: the fingers spring open
+  double pair_close_goal = 1.20;     // beyond any contact: the current limit sets the pinch force
+  double pair_current = 0.78;        // full pinch (about 100 N of differential tension)
+  double pair_swing_current = 0.25;  // light pinch while the object swings on the axle
+  double pair_speed = 3.0;
+  double pair_open_s = 0.35;         // time for the opened fingers to clear the object
+  // Fingers 3-4 (motors 1, 2), rad of spool / A / rad/s.
+  double finger_open = -0.05;
+  double finger_approach_speed = 1.5;
+  double finger_contact_current = 0.20;  // present current above this = touching the object
+  double finger_squeeze = 0.08;          // goal beyond the contact position
+  double finger_current = 0.90;          // current cap while 3-4 hold and place the object
+  double finger_max = 1.4;               // no contact before this = nothing to grip
+  double finger_open_speed = 2.5;
+  double finger_release_speed = 0.45;    // slow release that lets the object swing onto the axle
+  // Palm rotary joint (motor 3), rad.
+  double palm_limit = 0.925;             // 53 deg, inside the 55 deg hard stops
+  double palm_speed = 2.0;
+  double palm_tol = 0.006;
+  // 3-4 placement servo (integral law on the tendon sum s and half-difference d: g3 = s + d, g4 = s - d).
+  double servo_gain_z = 60.0;            // rad of s per (m of z error * s)
+  double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
+  double servo_rate = 0.8;               // rad/s cap on s and d rates
+  double servo_tol = 0.0006;             // m
+  double servo_hold_s = 0.12;
+  double servo_timeout_s = 2.5;
+  double servo_min_below_contact = 0.12;  // s never goes below contact - this (grip kept)
+  // Geometry (hand frame), m.
+  double axle_z = -0.1234;               // default pinch-axle height for a 50 mm wide object
+  double axle_learn_rate = 0.5;          // weight of a swing's axle estimate
+  double axle_learn_bound = 0.005;       // learned axle stays within this of the default
+  double settle_drop = 0.004;            // centre of mass below the axle when settled
+  double swing_radius = 0.009;           // centre of mass off the axle before a swing
+  // Roll.
+  double roll_max_step = 1.66;           // rad (95 deg) per swing
+  double roll_bias = 0.0;                // rad added to each swing's aim (swings stop short on friction)
+  double swing_timeout_s = 2.5;
+  // Rest detection from the pose estimates.
+  double rest_angular_speed = 0.30;      // rad/s
+  double rest_linear_speed = 0.010;      // m/s
+  // Safety.
+  double pose_timeout_s = 1.0;           // no valid pose for this long = failure
+  double drop_depth = 0.030;             // centre of mass this far below the axle = dropped
+  double max_rotation = 4.0 * M_PI;      // rad, largest |magnitude| of one rotation action
+  double max_translation = 0.020;        // m, largest |magnitude| of one translation action
+  double yaw_tol = 0.015;                // rad: regrasp stage is done when the rest is below this
+  int pose_window = 5;                   // frames averaged for a measurement
+};
+
+// Counters of rejected inputs (bad pose frames, bad motor status, invalid actions).
+struct InputRejects {
+  int64_t bad_pose = 0;
+  int64_t bad_status = 0;
+  int64_t bad_action = 0;
+};
+
+enum class GraspState { kOpen, kPair, kFingers, kBoth };
+const char* to_string(GraspState g);
+
+class ModelQExecutor : public ModeExecutor {
+ public:
+  explicit ModelQExecutor(const ObjectModel& object = {}, const GaitConfig& config = {});
+
+  void begin_grasp(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) override;
+  void begin_action(const Action& action, int64_t utime, const PoseEstimate& pose,
+                    const MotorStatus& motors) override;
+  StepResult step(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) override;
+  MotorCommand hold(const MotorStatus& motors) const override;
+  int64_t regrasps() const override { return regrasps_; }
+
+  // Extensions beyond the lead's interface (used by tools and tests).
+  bool busy() const { return busy_; }
+  GraspState grasp_state() const { return grasp_; }
+  bool settled() const { return settled_; }
+  double axle_z() const { return axle_z_; }   // current pinch-axle height estimate, m
+  int64_t swings() const { return swings_; }
+  const InputRejects& rejects() const { return rejects_; }
+  const GaitConfig& config() const { return cfg_; }
+  const ObjectModel& object() const { return object_; }
+  // Starts a settle step on its own (the object ends settled under the pinch axle).
+  void begin_settle(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors);
+  const std::string& phase() const { return phase_name_; }
+
+ private:
+  struct Phase {
+    std::string name;
+    double min_s = 0.0;
+    double max_s = 5.0;
+    bool timeout_fails = false;
+    std::function<void()> enter;
+    std::function<bool()> tick;  // true = done (checked once min_s has passed)
+  };
+
+  enum class Job { kNone, kGrasp, kSettle, kYaw, kRoll, kTransY, kTransZ };
+
+  // Input handling.
+  bool accept_pose(const PoseEstimate& pose);
+  bool accept_motors(const MotorStatus& motors);
+  void start(Job job, int64_t utime, const PoseEstimate& pose, const MotorStatus& motors);
+  void fail(const std::string& why);
+
+  // Planning of the next phases of the running job; false when the job is complete.
+  bool plan_next();
+  void plan_settle();
+  void plan_close_fingers();
+  void plan_open_pair();
+  void plan_close_pair(double current);
+  void plan_open_fingers(double speed);
+  void plan_palm(std::function<double()> target, const std::string& name);
+  void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol);
+  void plan_wait_rest(const std::string& name, double min_s, double max_s);
+  void plan_yaw_regrasp();
+  void plan_roll_cycle(double cycle_target);
+  void plan_palm_rezero();
+
+  // Measurements from the pose history.
+  Eigen::Vector3d com() const;                 // windowed mean, hand frame
+  Eigen::Quaterniond orientation() const;      // windowed mean
+  bool have_pose() const { return !history_.empty(); }
+  double yaw_residual() const;                 // object yaw modulo its period, rad
+  void checkpoint();                           // accumulate measured progress since the last call
+  double palm() const { return motors_.position[3]; }
+  Eigen::Vector2d settle_target() const;
+
+  void set_pair(double goal, double current, double speed);
+  void set_fingers(double g3, double g4, double current, double speed);
+  void set_palm(double goal);
+
+  ObjectModel object_;
+  GaitConfig cfg_;
+  MotorCommand cmd_{};
+  MotorStatus motors_{};
+  bool have_motors_ = false;
+  PoseHistory history_;
+  int64_t now_ = 0;
+  int64_t last_valid_pose_ = 0;
+  double dt_ = 0.0;
+
+  // Job state.
+  Job job_ = Job::kNone;
+  bool busy_ = false;
+  bool failed_ = false;
+  std::string failure_;
+  Action action_{};
+  int stage_ = 0;
+  double progress_ = 0.0;           // measured rotation (about the job's axis) or translation so far
+  Eigen::Quaterniond checkpoint_q_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d start_com_ = Eigen::Vector3d::Zero();
+  int cycles_ = 0;
+  int max_cycles_ = 0;
+  double yaw_rem_open_loop_ = 0.0;  // yaw left to do after a palm stroke planned open loop
+
+  std::deque<Phase> phases_;
+  bool phase_entered_ = false;
+  int64_t phase_start_ = 0;
+  std::string phase_name_;
+
+  // Phase-local state.
+  bool contact_[2] = {false, false};
+  double contact_pos_[2] = {0.0, 0.0};
+  int64_t contact_time_ = 0;
+  double servo_s_ = 0.0, servo_d_ = 0.0;
+  int64_t servo_ok_since_ = -1;
+  double fingers_contact_mean_ = 0.0;
+  // Swing bookkeeping (for the axle estimate).
+  Eigen::Vector3d swing_com0_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond swing_q0_ = Eigen::Quaterniond::Identity();
+  double cycle_target_ = 0.0;
+  Eigen::Quaterniond cycle_q0_ = Eigen::Quaterniond::Identity();
+
+  // Hand state.
+  GraspState grasp_ = GraspState::kOpen;
+  bool settled_ = false;
+  double axle_z_ = 0.0;
+  int64_t regrasps_ = 0;
+  int64_t swings_ = 0;
+  InputRejects rejects_;
+};
+
+}  // namespace fg::modes

@@ -1,0 +1,648 @@
+#include "fg/modes/model_q_executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace fg::modes {
+
+namespace {
+
+constexpr int kPair = 0;
+constexpr int kF3 = 1;
+constexpr int kF4 = 2;
+constexpr int kPalm = 3;
+
+bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+}  // namespace
+
+const char* to_string(GraspState g) {
+  switch (g) {
+    case GraspState::kOpen: return "open";
+    case GraspState::kPair: return "pair";
+    case GraspState::kFingers: return "fingers";
+    case GraspState::kBoth: return "both";
+  }
+  return "?";
+}
+
+ModelQExecutor::ModelQExecutor(const ObjectModel& object, const GaitConfig& config)
+    : object_(object), cfg_(config), axle_z_(config.axle_z) {
+  for (int i = 0; i < kNumMotors; ++i) cmd_.torque_enable[i] = true;
+  set_pair(cfg_.pair_open, cfg_.pair_current, cfg_.pair_speed);
+  set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, cfg_.finger_open_speed);
+  set_palm(0.0);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Inputs
+
+bool ModelQExecutor::accept_pose(const PoseEstimate& pose) {
+  if (!pose.valid) return false;  // the tracker says it is not tracking: no data, not a bad input
+  const Eigen::Vector4d qc = pose.orientation.coeffs();
+  const double qn = qc.norm();
+  if (!finite3(pose.position) || !qc.allFinite() || std::abs(qn - 1.0) > 0.01 ||
+      pose.position.norm() > 0.5 || pose.capture_utime <= 0 || !std::isfinite(pose.quality)) {
+    ++rejects_.bad_pose;
+    return false;
+  }
+  PoseSample s;
+  s.utime = pose.capture_utime;
+  s.orientation = Eigen::Quaterniond(qc / qn);
+  s.com = pose.position + s.orientation * object_.com_in_object;
+  if (history_.add(s)) last_valid_pose_ = now_;
+  return true;
+}
+
+bool ModelQExecutor::accept_motors(const MotorStatus& motors) {
+  for (int i = 0; i < kNumMotors; ++i) {
+    if (!std::isfinite(motors.position[i]) || !std::isfinite(motors.velocity[i]) ||
+        !std::isfinite(motors.current[i])) {
+      ++rejects_.bad_status;
+      return false;
+    }
+  }
+  motors_ = motors;
+  have_motors_ = true;
+  return true;
+}
+
+void ModelQExecutor::fail(const std::string& why) {
+  if (failed_) return;
+  failed_ = true;
+  busy_ = false;
+  failure_ = why;
+  phases_.clear();
+  phase_entered_ = false;
+  // Keep the grasp: freeze the palm where it is, keep every other goal.
+  if (have_motors_) set_palm(motors_.position[kPalm]);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Interface
+
+void ModelQExecutor::begin_grasp(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) {
+  start(Job::kGrasp, utime, pose, motors);
+}
+
+void ModelQExecutor::begin_settle(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) {
+  start(Job::kSettle, utime, pose, motors);
+}
+
+void ModelQExecutor::begin_action(const Action& action, int64_t utime, const PoseEstimate& pose,
+                                  const MotorStatus& motors) {
+  Job job = Job::kNone;
+  std::string why;
+  const bool finite = std::isfinite(action.magnitude);
+  switch (action.mode) {
+    case Mode::kRotZ: job = Job::kYaw; break;
+    case Mode::kRotX: job = Job::kRoll; break;
+    case Mode::kTransY: job = Job::kTransY; break;
+    case Mode::kTransZ: job = Job::kTransZ; break;
+    default: why = "unknown or empty mode " + std::to_string(static_cast<int>(action.mode)); break;
+  }
+  if (why.empty() && !finite) why = "non-finite magnitude";
+  if (why.empty()) {
+    const bool rot = job == Job::kYaw || job == Job::kRoll;
+    const double lim = rot ? cfg_.max_rotation : cfg_.max_translation;
+    if (std::abs(action.magnitude) > lim) {
+      std::ostringstream os;
+      os << "magnitude " << action.magnitude << (rot ? " rad" : " m") << " beyond +-" << lim;
+      why = os.str();
+    }
+  }
+  if (why.empty() && grasp_ == GraspState::kOpen) why = "no grasp: call begin_grasp first";
+  if (!why.empty()) {
+    ++rejects_.bad_action;
+    now_ = utime;
+    failed_ = false;
+    fail("invalid action: " + why);
+    return;
+  }
+  action_ = action;
+  start(job, utime, pose, motors);
+}
+
+void ModelQExecutor::start(Job job, int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) {
+  dt_ = 0.0;
+  now_ = utime;
+  accept_motors(motors);
+  accept_pose(pose);
+  if (last_valid_pose_ == 0) last_valid_pose_ = now_;
+  job_ = job;
+  busy_ = true;
+  failed_ = false;
+  failure_.clear();
+  phases_.clear();
+  phase_entered_ = false;
+  stage_ = 0;
+  cycles_ = 0;
+  progress_ = 0.0;
+  if (have_pose()) {
+    checkpoint_q_ = orientation();
+    start_com_ = com();
+  }
+  if (job == Job::kRoll) {
+    const double a = std::abs(action_.magnitude);
+    max_cycles_ = std::max(1, static_cast<int>(std::ceil(a / cfg_.roll_max_step - 1e-9)));
+  }
+}
+
+StepResult ModelQExecutor::step(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) {
+  dt_ = std::clamp(1e-6 * static_cast<double>(utime - now_), 0.0, 0.1);
+  now_ = utime;
+  accept_motors(motors);
+  accept_pose(pose);
+  StepResult r;
+  if (busy_) {
+    if (!have_motors_) {
+      fail("no valid motor status");
+    } else if (!motors_.driver_ok) {
+      fail("motor driver not ok");
+    } else {
+      for (int i = 0; i < kNumMotors; ++i) {
+        if (motors_.hardware_error[i] != 0) fail("motor " + std::to_string(i) + " hardware error");
+      }
+    }
+    if (busy_ && 1e-6 * static_cast<double>(now_ - last_valid_pose_) > cfg_.pose_timeout_s) {
+      fail("no valid pose estimate for more than " + std::to_string(cfg_.pose_timeout_s) + " s");
+    }
+    if (busy_ && have_pose() && grasp_ != GraspState::kOpen && job_ != Job::kGrasp &&
+        history_.latest().com.z() < axle_z_ - cfg_.drop_depth) {
+      fail("object dropped (centre of mass far below the grasp)");
+    }
+  }
+  int guard = 0;
+  while (busy_ && guard++ < 16) {
+    if (phases_.empty()) {
+      if (!plan_next()) {
+        busy_ = false;
+        job_ = Job::kNone;
+        phase_name_ = "done";
+        break;
+      }
+      if (phases_.empty()) continue;
+    }
+    Phase& ph = phases_.front();
+    if (!phase_entered_) {
+      phase_entered_ = true;
+      phase_start_ = now_;
+      phase_name_ = ph.name;
+      if (ph.enter) ph.enter();
+      if (!busy_) break;
+    }
+    const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
+    const bool done = ph.tick ? ph.tick() : true;
+    if (!busy_) break;
+    if (done && elapsed >= ph.min_s) {
+      phases_.pop_front();
+      phase_entered_ = false;
+      continue;
+    }
+    if (elapsed >= ph.max_s) {
+      if (ph.timeout_fails) {
+        fail(ph.name + ": timed out after " + std::to_string(ph.max_s) + " s");
+        break;
+      }
+      phases_.pop_front();
+      phase_entered_ = false;
+      continue;
+    }
+    break;  // this phase needs more ticks
+  }
+  r.command = cmd_;
+  r.phase = phase_name_;
+  if (failed_) {
+    r.status = Status::kFailed;
+    r.failure = failure_;
+    r.phase = "failed";
+  } else {
+    r.status = busy_ ? Status::kRunning : Status::kDone;
+  }
+  return r;
+}
+
+MotorCommand ModelQExecutor::hold(const MotorStatus& motors) const {
+  MotorCommand c = cmd_;
+  if (std::isfinite(motors.position[kPalm])) c.goal_position[kPalm] = motors.position[kPalm];
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Measurements
+
+Eigen::Vector3d ModelQExecutor::com() const {
+  return history_.mean_com(static_cast<std::size_t>(cfg_.pose_window));
+}
+
+Eigen::Quaterniond ModelQExecutor::orientation() const {
+  return history_.mean_orientation(static_cast<std::size_t>(cfg_.pose_window));
+}
+
+double ModelQExecutor::yaw_residual() const {
+  if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
+  const Eigen::Matrix3d R = orientation().toRotationMatrix();
+  int best = 0;
+  double best_h = -1.0;
+  for (int c = 0; c < 3; ++c) {
+    const double h = std::hypot(R(0, c), R(1, c));
+    if (h > best_h) {
+      best_h = h;
+      best = c;
+    }
+  }
+  const double a = std::atan2(R(1, best), R(0, best));
+  const double p = object_.yaw_period;
+  return a - p * std::round(a / p);
+}
+
+void ModelQExecutor::checkpoint() {
+  if (!have_pose()) return;
+  const Eigen::Quaterniond q = orientation();
+  switch (job_) {
+    case Job::kYaw: progress_ += twist_angle(q * checkpoint_q_.inverse(), Eigen::Vector3d::UnitZ()); break;
+    case Job::kRoll: progress_ += twist_angle(q * checkpoint_q_.inverse(), Eigen::Vector3d::UnitX()); break;
+    default: break;
+  }
+  checkpoint_q_ = q;
+}
+
+Eigen::Vector2d ModelQExecutor::settle_target() const {
+  // The pinch axle passes through the palm's rotation axis along the rotary pair's direction: the
+  // centre of mass hangs under it when its horizontal offset across that direction is zero.
+  const double x = have_pose() ? com().x() : 0.0;
+  const double p = std::clamp(palm(), -cfg_.palm_limit - 0.1, cfg_.palm_limit + 0.1);
+  return {x * std::tan(p), axle_z_ - cfg_.settle_drop};
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Commands
+
+void ModelQExecutor::set_pair(double goal, double current, double speed) {
+  cmd_.goal_position[kPair] = goal;
+  cmd_.current_limit[kPair] = current;
+  cmd_.profile_velocity[kPair] = speed;
+}
+
+void ModelQExecutor::set_fingers(double g3, double g4, double current, double speed) {
+  cmd_.goal_position[kF3] = g3;
+  cmd_.goal_position[kF4] = g4;
+  cmd_.current_limit[kF3] = current;
+  cmd_.current_limit[kF4] = current;
+  cmd_.profile_velocity[kF3] = speed;
+  cmd_.profile_velocity[kF4] = speed;
+}
+
+void ModelQExecutor::set_palm(double goal) {
+  cmd_.goal_position[kPalm] = std::clamp(goal, -cfg_.palm_limit, cfg_.palm_limit);
+  cmd_.current_limit[kPalm] = 0.0;  // driver default (3 N m)
+  cmd_.profile_velocity[kPalm] = cfg_.palm_speed;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Primitive phases
+
+void ModelQExecutor::plan_close_fingers() {
+  Phase ph;
+  ph.name = "3-4 close";
+  ph.max_s = 2.5;
+  ph.timeout_fails = true;
+  ph.enter = [this] {
+    contact_[0] = contact_[1] = false;
+    contact_time_ = -1;
+    set_fingers(cfg_.finger_max + 0.1, cfg_.finger_max + 0.1, cfg_.finger_current, cfg_.finger_approach_speed);
+  };
+  ph.tick = [this] {
+    const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
+    for (int i = 0; i < 2; ++i) {
+      const int m = kF3 + i;
+      if (contact_[i]) continue;
+      if (elapsed > 0.06 && motors_.current[m] > cfg_.finger_contact_current) {
+        contact_[i] = true;
+        contact_pos_[i] = motors_.position[m];
+        cmd_.goal_position[m] = motors_.position[m] + cfg_.finger_squeeze;
+        if (contact_[0] && contact_[1]) contact_time_ = now_;
+      } else if (motors_.position[m] > cfg_.finger_max - 0.05) {
+        fail(std::string("finger ") + (i == 0 ? "3" : "4") + " closed on nothing");
+        return false;
+      }
+    }
+    if (!(contact_[0] && contact_[1])) return false;
+    if (1e-6 * static_cast<double>(now_ - contact_time_) < 0.15) return false;
+    fingers_contact_mean_ = 0.5 * (contact_pos_[0] + contact_pos_[1]);
+    grasp_ = (grasp_ == GraspState::kPair || grasp_ == GraspState::kBoth) ? GraspState::kBoth
+                                                                           : GraspState::kFingers;
+    settled_ = false;
+    return true;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_open_pair() {
+  Phase ph;
+  ph.name = "1-2 open";
+  ph.min_s = cfg_.pair_open_s;
+  ph.max_s = 1.5;
+  ph.enter = [this] { set_pair(cfg_.pair_open, cfg_.pair_current, cfg_.pair_speed); };
+  ph.tick = [this] {
+    const bool open = motors_.position[kPair] < cfg_.pair_open + 0.08;
+    if (open) grasp_ = grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
+    return open;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_close_pair(double current) {
+  Phase ph;
+  ph.name = current < cfg_.pair_current ? "1-2 pinch light" : "1-2 pinch";
+  ph.min_s = 0.25;
+  ph.max_s = 1.5;
+  ph.enter = [this, current] { set_pair(cfg_.pair_close_goal, current, cfg_.pair_speed); };
+  ph.tick = [this, current] {
+    const bool still = std::abs(motors_.velocity[kPair]) < 0.05;
+    const bool loaded = motors_.current[kPair] > 0.5 * current;
+    if (still && loaded) {
+      grasp_ = grasp_ == GraspState::kFingers ? GraspState::kBoth
+               : grasp_ == GraspState::kOpen  ? GraspState::kPair
+                                              : grasp_;
+      return true;
+    }
+    return false;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_open_fingers(double speed) {
+  Phase ph;
+  ph.name = speed < cfg_.finger_open_speed ? "3-4 release slowly" : "3-4 open";
+  ph.max_s = 4.0;
+  ph.enter = [this, speed] {
+    set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, speed);
+  };
+  ph.tick = [this] {
+    const bool open = motors_.position[kF3] < cfg_.finger_open + 0.06 &&
+                      motors_.position[kF4] < cfg_.finger_open + 0.06;
+    if (open) grasp_ = grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
+    return open;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_palm(std::function<double()> target, const std::string& name) {
+  auto goal = std::make_shared<double>(0.0);
+  Phase ph;
+  ph.name = name;
+  ph.max_s = 2.5;
+  ph.enter = [this, target, goal] {
+    *goal = std::clamp(target(), -cfg_.palm_limit, cfg_.palm_limit);
+    set_palm(*goal);
+  };
+  ph.tick = [this, goal] {
+    return std::abs(motors_.position[kPalm] - *goal) < cfg_.palm_tol && std::abs(motors_.velocity[kPalm]) < 0.08;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol) {
+  Phase ph;
+  ph.name = name;
+  ph.max_s = cfg_.servo_timeout_s;
+  ph.enter = [this] {
+    servo_ok_since_ = -1;
+    servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
+    servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
+  };
+  ph.tick = [this, target, tol] {
+    if (!have_pose()) return false;
+    const Eigen::Vector2d t = target();
+    const Eigen::Vector3d c = history_.mean_com(3);
+    const double ey = t.x() - c.y();
+    const double ez = t.y() - c.z();
+    const double lim = cfg_.servo_rate * dt_;
+    servo_s_ += std::clamp(cfg_.servo_gain_z * ez * dt_, -lim, lim);
+    servo_d_ += std::clamp(-cfg_.servo_gain_y * ey * dt_, -lim, lim);
+    servo_s_ = std::max(servo_s_, fingers_contact_mean_ - cfg_.servo_min_below_contact);
+    servo_s_ = std::min(servo_s_, cfg_.finger_max);
+    servo_d_ = std::clamp(servo_d_, -0.35, 0.35);
+    set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
+    if (std::hypot(ey, ez) < tol) {
+      if (servo_ok_since_ < 0) servo_ok_since_ = now_;
+      return 1e-6 * static_cast<double>(now_ - servo_ok_since_) >= cfg_.servo_hold_s;
+    }
+    servo_ok_since_ = -1;
+    return false;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, double max_s) {
+  Phase ph;
+  ph.name = name;
+  ph.min_s = min_s;
+  ph.max_s = max_s;
+  ph.tick = [this] {
+    return history_.angular_speed(150000) < cfg_.rest_angular_speed &&
+           history_.linear_speed(150000) < cfg_.rest_linear_speed;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Composite steps
+
+void ModelQExecutor::plan_settle() {
+  GraspState g = grasp_;
+  if (g == GraspState::kPair || g == GraspState::kOpen) {
+    plan_close_fingers();
+    g = g == GraspState::kPair ? GraspState::kBoth : GraspState::kFingers;
+  }
+  if (g == GraspState::kBoth) plan_open_pair();
+  plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol);
+  plan_close_pair(cfg_.pair_current);
+  plan_open_fingers(cfg_.finger_open_speed);
+  plan_wait_rest("settle: rest", 0.1, 1.0);
+  Phase mark;
+  mark.name = "settled";
+  mark.tick = [this] {
+    settled_ = true;
+    return true;
+  };
+  phases_.push_back(std::move(mark));
+}
+
+void ModelQExecutor::plan_yaw_regrasp() {
+  // Hand-over to 3-4 at the palm limit; the object slips square on 3-4's pads; the palm comes back to
+  // the object's measured yaw residual; 1-2 re-pinch squarely under the object's centre of mass.
+  plan_close_fingers();
+  plan_open_pair();
+  plan_wait_rest("yaw: slip to square", 0.15, 1.0);
+  plan_palm([this] { return yaw_residual(); }, "yaw: palm back");
+  plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol);
+  plan_close_pair(cfg_.pair_current);
+  plan_open_fingers(cfg_.finger_open_speed);
+  plan_wait_rest("yaw: rest", 0.1, 1.0);
+  Phase mark;
+  mark.name = "yaw: regrasped";
+  mark.tick = [this] {
+    settled_ = true;
+    ++regrasps_;
+    return true;
+  };
+  phases_.push_back(std::move(mark));
+}
+
+void ModelQExecutor::plan_roll_cycle(double cycle_target) {
+  cycle_target_ = cycle_target;
+  cycle_q0_ = orientation();
+  GraspState g = grasp_;
+  if (g == GraspState::kPair || g == GraspState::kOpen) {
+    plan_close_fingers();
+    g = g == GraspState::kPair ? GraspState::kBoth : GraspState::kFingers;
+  }
+  if (g == GraspState::kBoth) plan_open_pair();
+  if (std::abs(palm()) > cfg_.palm_tol) plan_palm([] { return 0.0; }, "roll: palm to zero");
+  auto aim = [this] {
+    const double done = twist_angle(orientation() * cycle_q0_.inverse(), Eigen::Vector3d::UnitX());
+    double a = std::clamp(cycle_target_ - done, -1.9, 1.9);
+    if (std::abs(a) > 1e-3) a += std::copysign(cfg_.roll_bias, a);
+    // Centre of mass at angle a (about +x) before straight below the axle: it falls through a.
+    return Eigen::Vector2d(-cfg_.swing_radius * std::sin(a), axle_z_ - cfg_.swing_radius * std::cos(a));
+  };
+  plan_servo(aim, "roll: place off the axle", cfg_.servo_tol);
+  plan_close_pair(cfg_.pair_swing_current);
+  Phase mark;
+  mark.name = "roll: swing start";
+  mark.tick = [this] {
+    swing_com0_ = com();
+    swing_q0_ = orientation();
+    return true;
+  };
+  phases_.push_back(std::move(mark));
+  plan_open_fingers(cfg_.finger_release_speed);
+  plan_wait_rest("roll: swing", 0.3, cfg_.swing_timeout_s);
+  plan_close_pair(cfg_.pair_current);
+  Phase done;
+  done.name = "roll: swung";
+  done.tick = [this] {
+    ++swings_;
+    settled_ = false;
+    // The swing is a rotation about the pinch axle: its fixed point in the y-z plane is the axle.
+    const double d = twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX());
+    if (std::abs(d) > 0.35) {
+      Eigen::Matrix2d R;
+      R << std::cos(d), -std::sin(d), std::sin(d), std::cos(d);
+      const Eigen::Vector3d c1 = com();
+      const Eigen::Vector2d p0(swing_com0_.y(), swing_com0_.z()), p1(c1.y(), c1.z());
+      const Eigen::Vector2d c = (Eigen::Matrix2d::Identity() - R).inverse() * (p1 - R * p0);
+      if (c.allFinite() && std::abs(c.x()) < 0.006) {
+        const double est = std::clamp(c.y(), cfg_.axle_z - cfg_.axle_learn_bound, cfg_.axle_z + cfg_.axle_learn_bound);
+        axle_z_ += cfg_.axle_learn_rate * (est - axle_z_);
+      }
+    }
+    return true;
+  };
+  phases_.push_back(std::move(done));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Job planning
+
+bool ModelQExecutor::plan_next() {
+  switch (job_) {
+    case Job::kNone:
+      return false;
+    case Job::kGrasp:
+      if (stage_ == 0) {
+        stage_ = 1;
+        plan_close_fingers();
+        plan_close_pair(cfg_.pair_current);
+        Phase wait;
+        wait.name = "grasp: wait for the support to go";
+        wait.min_s = 1.8;
+        wait.max_s = 1.8;
+        phases_.push_back(std::move(wait));
+        return true;
+      }
+      if (stage_ == 1) {
+        stage_ = 2;
+        plan_settle();
+        return true;
+      }
+      return false;
+    case Job::kSettle:
+      if (stage_ == 0) {
+        stage_ = 1;
+        plan_settle();
+        return true;
+      }
+      return false;
+    case Job::kYaw: {
+      if (stage_ == 99) return false;
+      if (!settled_ || grasp_ != GraspState::kPair) {
+        plan_settle();
+        return true;
+      }
+      double rem;
+      if (stage_ == 0) {
+        rem = action_.magnitude;  // palm strokes are rigid: open loop until a regrasp
+      } else {
+        checkpoint();
+        rem = action_.magnitude - progress_;
+        if (std::abs(rem) < cfg_.yaw_tol) return false;
+      }
+      if (stage_ > 2 + static_cast<int>(std::abs(action_.magnitude) / (M_PI / 2.0)) * 2) {
+        return false;  // regrasp budget spent: report what was reached
+      }
+      const double p = palm();
+      if (std::abs(p + rem) <= cfg_.palm_limit) {
+        stage_ = 99;
+        plan_palm([p, rem] { return p + rem; }, "yaw: palm stroke");
+        return true;
+      }
+      const double lim = std::copysign(cfg_.palm_limit, rem);
+      plan_palm([lim] { return lim; }, "yaw: palm to the limit");
+      plan_yaw_regrasp();
+      stage_ = stage_ + 1;
+      return true;
+    }
+    case Job::kRoll: {
+      checkpoint();
+      const double rem = action_.magnitude - progress_;
+      if (cycles_ >= max_cycles_) return false;
+      if (cycles_ > 0 && std::abs(rem) < 0.035) return false;
+      const double target = rem / static_cast<double>(max_cycles_ - cycles_);
+      ++cycles_;
+      plan_roll_cycle(target);
+      return true;
+    }
+    case Job::kTransY:
+    case Job::kTransZ: {
+      if (stage_ == 1) return false;
+      stage_ = 1;
+      GraspState g = grasp_;
+      if (g == GraspState::kPair || g == GraspState::kOpen) {
+        plan_close_fingers();
+        g = g == GraspState::kPair ? GraspState::kBoth : GraspState::kFingers;
+      }
+      if (g == GraspState::kBoth) plan_open_pair();
+      const bool y = job_ == Job::kTransY;
+      const Eigen::Vector2d t(start_com_.y() + (y ? action_.magnitude : 0.0),
+                              start_com_.z() + (y ? 0.0 : action_.magnitude));
+      plan_servo([t] { return t; }, y ? "y: move" : "z: move", cfg_.servo_tol);
+      plan_close_pair(cfg_.pair_current);
+      Phase mark;
+      mark.name = "translated";
+      mark.tick = [this] {
+        settled_ = false;
+        return true;
+      };
+      phases_.push_back(std::move(mark));
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace fg::modes

@@ -1,0 +1,277 @@
+#include "fg/controller/scoring.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include <lcm/lcm-cpp.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "fg/common/channels.hpp"
+#include "fg/common/geometry.hpp"
+#include "fglcm/controller_status_t.hpp"
+#include "fglcm/object_pose_t.hpp"
+#include "fglcm/plan_t.hpp"
+#include "fglcm/sim_truth_t.hpp"
+
+namespace fg::controller {
+namespace {
+constexpr double kRad2Deg = 180.0 / M_PI;
+
+template <class Msg>
+bool decode(const lcm::LogEvent* e, Msg* m) {
+  return m->decode(e->data, 0, e->datalen) == e->datalen;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return -1.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+struct TruthAt {
+  int64_t utime;
+  Eigen::Quaterniond r;
+  Eigen::Vector3d t;
+};
+
+// Extrinsic X-Y-Z roll/pitch/yaw, deg (the planner's convention).
+Eigen::Vector3d rpy_deg(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(r(2, 1), r(2, 2));
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  return Eigen::Vector3d(roll, pitch, yaw) * kRad2Deg;
+}
+
+}  // namespace
+
+Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
+  lcm::LogFile log(log_path, "r");
+  if (!log.good()) throw std::runtime_error("cannot read LCM log '" + log_path + "'");
+  Score s;
+  std::vector<TruthAt> truth;
+  std::vector<fglcm::object_pose_t> poses;
+  std::vector<fglcm::controller_status_t> status;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
+    if (e->channel == channels::kSimTruth) {
+      fglcm::sim_truth_t m;
+      if (!decode(e, &m)) continue;
+      truth.push_back({m.utime, quat_from_wxyz(m.object_orientation), vec_from(m.object_position)});
+      s.dropped = s.dropped || m.object_dropped;
+    } else if (e->channel == channels::kObjectPose) {
+      fglcm::object_pose_t m;
+      if (decode(e, &m) && m.tracking_state == fglcm::object_pose_t::STATE_TRACKING) poses.push_back(m);
+    } else if (e->channel == channels::kControllerStatus) {
+      fglcm::controller_status_t m;
+      if (decode(e, &m)) status.push_back(m);
+    }
+  }
+  s.n_truth = static_cast<int64_t>(truth.size());
+  s.n_poses = static_cast<int64_t>(poses.size());
+  s.n_status = static_cast<int64_t>(status.size());
+  auto by_time = [](const TruthAt& a, int64_t t) { return a.utime < t; };
+  std::sort(truth.begin(), truth.end(), [](const TruthAt& a, const TruthAt& b) { return a.utime < b.utime; });
+  auto truth_at = [&](int64_t t) -> const TruthAt* {
+    if (truth.empty()) return nullptr;
+    auto it = std::lower_bound(truth.begin(), truth.end(), t, by_time);
+    if (it == truth.end()) return &truth.back();
+    if (it != truth.begin() && (t - (it - 1)->utime) < (it->utime - t)) --it;
+    return &*it;
+  };
+
+  // Tracker accuracy: each estimate against truth at its capture time.
+  std::vector<double> err_deg, err_mm;
+  for (const auto& p : poses) {
+    const TruthAt* tr = truth_at(p.capture_utime);
+    if (tr == nullptr || std::llabs(tr->utime - p.capture_utime) > 10000) continue;
+    err_deg.push_back(quat_from_wxyz(p.orientation).angularDistance(tr->r) * kRad2Deg);
+    err_mm.push_back((vec_from(p.position) - tr->t).norm() * 1e3);
+  }
+  s.tracker_err_deg = median(err_deg);
+  s.tracker_err_mm = median(err_mm);
+
+  for (const auto& g : goals) s.goals.push_back(GoalResult{g.label, false, -1.0, -1.0});
+  if (status.empty() || truth.empty()) return s;
+  const int64_t t0 = status.front().utime;
+  s.total_time_s = (status.back().utime - t0) * 1e-6;
+  const auto& last = status.back();
+  s.n_actions = last.n_actions;
+  s.n_regrasps = last.n_regrasps;
+  s.n_recoveries = last.n_recoveries;
+  s.overruns = last.overruns;
+  s.last_phase = last.phase;
+  s.stop_reason = last.stop_reason;
+
+  size_t pose_i = 0;
+  std::optional<Eigen::Vector3d> grasp_t;
+  int prev_goal = 0;
+  int8_t prev_phase = -1;
+  for (const auto& st : status) {
+    const TruthAt* tr = truth_at(st.utime);
+    TrajectorySample smp;
+    smp.t = (st.utime - t0) * 1e-6;
+    smp.truth_r = tr->r;
+    smp.truth_t = tr->t;
+    while (pose_i < poses.size() && poses[pose_i].utime <= st.utime) ++pose_i;
+    if (pose_i > 0) {
+      smp.has_estimate = true;
+      smp.est_r = quat_from_wxyz(poses[pose_i - 1].orientation);
+      smp.est_t = vec_from(poses[pose_i - 1].position);
+    }
+    smp.phase = st.phase;
+    smp.mode = st.active_mode;
+    smp.goal_index = st.goal_index;
+    s.samples.push_back(smp);
+    if (!grasp_t && st.phase == fglcm::controller_status_t::PHASE_ORIENT) grasp_t = tr->t;
+    // A goal is reached when the controller moves to the next one, or finishes.
+    const bool advanced = st.goal_index > prev_goal;
+    const bool done = st.phase == fglcm::controller_status_t::PHASE_DONE && prev_phase != st.phase;
+    if ((advanced || done) && !goals.empty()) {
+      const int gi = advanced ? prev_goal : st.goal_index;
+      if (gi >= 0 && gi < static_cast<int>(goals.size())) {
+        auto& gr = s.goals[static_cast<size_t>(gi)];
+        gr.reached = true;
+        gr.reached_t = smp.t;
+        gr.err_deg = tr->r.angularDistance(goals[static_cast<size_t>(gi)].orientation) * kRad2Deg;
+      }
+    }
+    prev_goal = st.goal_index;
+    prev_phase = st.phase;
+  }
+  const TruthAt& end = truth.back();
+  if (!goals.empty()) {
+    s.final_err_deg = end.r.angularDistance(goals.back().orientation) * kRad2Deg;
+    for (size_t i = 0; i < goals.size(); ++i) {
+      if (!s.goals[i].reached) s.goals[i].err_deg = end.r.angularDistance(goals[i].orientation) * kRad2Deg;
+    }
+    if (goals.back().position) {
+      s.final_pos_err_mm = (end.t - *goals.back().position).norm() * 1e3;
+    } else if (grasp_t) {
+      s.final_pos_err_mm = (end.t - *grasp_t).norm() * 1e3;
+    }
+  }
+  return s;
+}
+
+bool write_trajectory_csv(const Score& s, const std::string& csv_path) {
+  std::ofstream f(csv_path);
+  if (!f) return false;
+  f << "t_s,phase,mode,goal_index,truth_roll_deg,truth_pitch_deg,truth_yaw_deg,truth_x_mm,truth_y_mm,truth_z_mm,"
+       "est_roll_deg,est_pitch_deg,est_yaw_deg,est_x_mm,est_y_mm,est_z_mm\n";
+  for (const auto& p : s.samples) {
+    const Eigen::Vector3d a = rpy_deg(p.truth_r), x = p.truth_t * 1e3;
+    f << p.t << "," << int(p.phase) << "," << int(p.mode) << "," << p.goal_index << "," << a.x() << "," << a.y()
+      << "," << a.z() << "," << x.x() << "," << x.y() << "," << x.z();
+    if (p.has_estimate) {
+      const Eigen::Vector3d b = rpy_deg(p.est_r), y = p.est_t * 1e3;
+      f << "," << b.x() << "," << b.y() << "," << b.z() << "," << y.x() << "," << y.y() << "," << y.z();
+    } else {
+      f << ",,,,,,";
+    }
+    f << "\n";
+  }
+  return static_cast<bool>(f);
+}
+
+bool plot_trajectory(const Score& s, const std::string& png_path, const std::string& title) {
+  const int W = 1400, H = 930, left = 90, right = 30, top = 50, gap = 60;
+  const int panel_h = (H - top - gap - 80) / 2;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, title, {left, 32}, cv::FONT_HERSHEY_SIMPLEX, 0.8, {0, 0, 0}, 2, cv::LINE_AA);
+  if (s.samples.size() < 2) {
+    cv::putText(img, "no controller samples in the log", {left, 120}, cv::FONT_HERSHEY_SIMPLEX, 0.8, {0, 0, 200}, 2);
+    return cv::imwrite(png_path, img);
+  }
+  const double t_end = std::max(s.samples.back().t, 1e-3);
+  // Unwrapped angle series.
+  std::vector<Eigen::Vector3d> rpy(s.samples.size()), rpy_e(s.samples.size());
+  for (size_t i = 0; i < s.samples.size(); ++i) {
+    rpy[i] = rpy_deg(s.samples[i].truth_r);
+    rpy_e[i] = s.samples[i].has_estimate ? rpy_deg(s.samples[i].est_r) : rpy[i];
+    if (i > 0) {
+      for (int k = 0; k < 3; ++k) {
+        while (rpy[i][k] - rpy[i - 1][k] > 180) rpy[i][k] -= 360;
+        while (rpy[i][k] - rpy[i - 1][k] < -180) rpy[i][k] += 360;
+        while (rpy_e[i][k] - rpy[i][k] > 180) rpy_e[i][k] -= 360;
+        while (rpy_e[i][k] - rpy[i][k] < -180) rpy_e[i][k] += 360;
+      }
+    }
+  }
+  const cv::Scalar colours[3] = {{40, 40, 220}, {40, 160, 40}, {220, 90, 30}};  // BGR: x/roll red, y green, z blue
+  auto panel = [&](int y0, const char* ylabel, const char* names[3], auto value, auto value_est) {
+    double lo = 1e9, hi = -1e9;
+    for (size_t i = 0; i < s.samples.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        lo = std::min({lo, value(i)[k], value_est(i)[k]});
+        hi = std::max({hi, value(i)[k], value_est(i)[k]});
+      }
+    }
+    if (hi - lo < 1.0) {
+      hi += 0.5;
+      lo -= 0.5;
+    }
+    const double pad = 0.05 * (hi - lo);
+    lo -= pad;
+    hi += pad;
+    const int x0 = left, x1 = W - right, y1 = y0 + panel_h;
+    auto X = [&](double t) { return x0 + static_cast<int>((x1 - x0) * t / t_end); };
+    auto Y = [&](double v) { return y1 - static_cast<int>((y1 - y0) * (v - lo) / (hi - lo)); };
+    // Mode shading.
+    for (size_t i = 1; i < s.samples.size(); ++i) {
+      cv::Scalar c;
+      switch (s.samples[i].mode) {
+        case fglcm::plan_t::MODE_ROT_Z: c = {250, 228, 205}; break;
+        case fglcm::plan_t::MODE_ROT_X: c = {205, 232, 252}; break;
+        case fglcm::plan_t::MODE_TRANS_Y:
+        case fglcm::plan_t::MODE_TRANS_Z: c = {210, 245, 210}; break;
+        default: continue;
+      }
+      cv::rectangle(img, {X(s.samples[i - 1].t), y0}, {X(s.samples[i].t) + 1, y1}, c, cv::FILLED);
+    }
+    cv::rectangle(img, {x0, y0}, {x1, y1}, {0, 0, 0}, 1);
+    for (int k = 0; k <= 4; ++k) {
+      const double v = lo + (hi - lo) * k / 4.0;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.0f", v);
+      cv::line(img, {x0, Y(v)}, {x1, Y(v)}, {225, 225, 225}, 1);
+      cv::putText(img, buf, {8, Y(v) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    cv::putText(img, ylabel, {8, y0 - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+    for (int k = 0; k < 3; ++k) {
+      for (size_t i = 1; i < s.samples.size(); ++i) {
+        cv::line(img, {X(s.samples[i - 1].t), Y(value(i - 1)[k])}, {X(s.samples[i].t), Y(value(i)[k])}, colours[k], 2,
+                 cv::LINE_AA);
+        if (i % 3 == 0 && s.samples[i].has_estimate) {
+          cv::circle(img, {X(s.samples[i].t), Y(value_est(i)[k])}, 1, colours[k], cv::FILLED);
+        }
+      }
+      cv::putText(img, names[k], {x1 - 260 + 85 * k, y0 + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colours[k], 2,
+                  cv::LINE_AA);
+    }
+    for (int k = 0; k <= 10; ++k) {
+      const double t = t_end * k / 10.0;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.0f s", t);
+      cv::putText(img, buf, {X(t) - 15, y1 + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    }
+  };
+  const char* ang[3] = {"roll", "pitch", "yaw"};
+  const char* pos[3] = {"x", "y", "z"};
+  panel(top + 20, "orientation, deg (truth line, estimate dots)", ang, [&](size_t i) { return rpy[i]; },
+        [&](size_t i) { return rpy_e[i]; });
+  const Eigen::Vector3d t_first = s.samples.front().truth_t;
+  panel(top + 20 + panel_h + gap, "position change since the start, mm", pos,
+        [&](size_t i) { return Eigen::Vector3d((s.samples[i].truth_t - t_first) * 1e3); },
+        [&](size_t i) {
+          return Eigen::Vector3d(((s.samples[i].has_estimate ? s.samples[i].est_t : s.samples[i].truth_t) - t_first) * 1e3);
+        });
+  cv::putText(img, "shading: blue = yaw mode, orange = roll mode, green = translation", {left, H - 12},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, {60, 60, 60}, 1, cv::LINE_AA);
+  return cv::imwrite(png_path, img);
+}
+
+}  // namespace fg::controller

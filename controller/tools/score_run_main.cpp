@@ -1,0 +1,129 @@
+// Scores a finished (or failed, or interrupted) run from its LCM log against simulator truth and writes
+// <out>/summary.json, <out>/trajectory.csv and <out>/trajectory.png. ./launch.sh runs it after every run.
+//
+//   score_run --log DIR/run.lcmlog --out DIR [--result DIR/controller_result.json]
+//             [--goal B | --sequence F,A,B] [--position x,y,z] [--object cube] [--start A]
+//
+// Exit codes: 0 success (goal reached within --success-deg, no drop), 1 not a success (the summary is
+// still written), 2 bad flags, 3 the log cannot be read.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "fg/common/log.hpp"
+#include "fg/controller/object_control.hpp"
+#include "fg/controller/scoring.hpp"
+
+namespace {
+using namespace fg;
+
+int do_main(int argc, char** argv) {
+  log::set_process_name("score_run");
+  std::string log_path, out, result_path, goal = "B", sequence, position, object = "cube", start = "A";
+  double success_deg = 5.0, sequence_deg = 8.0;
+  CLI::App app{"Score a run from its LCM log (simulator truth)"};
+  app.add_option("--log", log_path, "the run's LCM log")->required();
+  app.add_option("--out", out, "output folder")->required();
+  app.add_option("--result", result_path, "the controller's controller_result.json (optional)");
+  app.add_option("--goal", goal, "goal face A-F or w,x,y,z");
+  app.add_option("--sequence", sequence, "face sequence (overrides --goal)");
+  app.add_option("--position", position, "goal position x,y,z, m");
+  app.add_option("--object", object, "object name");
+  app.add_option("--start", start, "start face or w,x,y,z");
+  app.add_option("--success-deg", success_deg, "largest final error of a success, deg");
+  app.add_option("--sequence-deg", sequence_deg, "largest error at each goal of a sequence, deg");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::vector<controller::Goal> goals;
+  try {
+    goals = sequence.empty() ? std::vector<controller::Goal>{controller::parse_orientation_goal(goal)}
+                             : controller::parse_face_sequence(sequence);
+    if (!position.empty()) goals.back().position = controller::parse_position(position);
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("%s", e.what());
+    return 2;
+  }
+  controller::Score s;
+  try {
+    s = controller::score_log(log_path, goals);
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("%s", e.what());
+    return 3;
+  }
+  nlohmann::json result = nlohmann::json::object();
+  if (!result_path.empty()) {
+    std::ifstream f(result_path);
+    if (f) {
+      try {
+        f >> result;
+      } catch (const std::exception& e) {
+        FG_LOG_WARN("cannot parse %s: %s", result_path.c_str(), e.what());
+      }
+    } else {
+      FG_LOG_WARN("no controller result at %s (the controller did not finish)", result_path.c_str());
+    }
+  }
+  const bool controller_done = result.value("success", false);
+  bool all_goals = true;
+  for (const auto& g : s.goals) all_goals = all_goals && g.reached && g.err_deg <= (goals.size() > 1 ? sequence_deg : success_deg);
+  const bool success = controller_done && !s.dropped && s.final_err_deg >= 0 && s.final_err_deg <= success_deg && all_goals;
+  nlohmann::json j;
+  j["object"] = object;
+  j["start"] = start;
+  j["goal"] = sequence.empty() ? goal : sequence;
+  j["success"] = success;
+  j["final_err_deg"] = s.final_err_deg;
+  j["final_pos_err_mm"] = s.final_pos_err_mm;
+  j["tracker_err_deg"] = s.tracker_err_deg;
+  j["tracker_err_mm"] = s.tracker_err_mm;
+  j["total_time_s"] = s.total_time_s;
+  j["plan_time_s"] = result.value("plan_time_s", 0.0);
+  j["n_actions"] = s.n_actions;
+  j["n_regrasps"] = s.n_regrasps;
+  j["n_recoveries"] = s.n_recoveries;
+  j["drops"] = s.dropped ? 1 : 0;
+  j["overruns"] = s.overruns;
+  std::string reason = result.value("reason", std::string("the controller wrote no result (killed or never started)"));
+  if (controller_done && !success) {
+    reason = s.dropped ? "dropped" : "final error " + std::to_string(s.final_err_deg) + " deg above the limit";
+  }
+  j["reason"] = reason;
+  j["goals"] = nlohmann::json::array();
+  for (const auto& g : s.goals) {
+    j["goals"].push_back({{"goal", g.label}, {"reached", g.reached}, {"t_s", g.reached_t}, {"err_deg", g.err_deg}});
+  }
+  j["samples"] = {{"truth", s.n_truth}, {"poses", s.n_poses}, {"controller_status", s.n_status}};
+  if (result.contains("seed")) j["seed"] = result["seed"];
+  std::filesystem::create_directories(out);
+  {
+    std::ofstream f(out + "/summary.json");
+    f << j.dump(2) << "\n";
+  }
+  controller::write_trajectory_csv(s, out + "/trajectory.csv");
+  char title[256];
+  std::snprintf(title, sizeof title, "%s %s -> %s: %s, final error %.1f deg", object.c_str(), start.c_str(),
+                (sequence.empty() ? goal : sequence).c_str(), success ? "success" : "FAILED", s.final_err_deg);
+  controller::plot_trajectory(s, out + "/trajectory.png", title);
+  std::printf("success=%d final_err_deg=%.2f final_pos_err_mm=%.2f tracker_err_deg=%.2f total_time_s=%.1f "
+              "n_actions=%lld n_regrasps=%lld drops=%d\n",
+              success ? 1 : 0, s.final_err_deg, s.final_pos_err_mm, s.tracker_err_deg, s.total_time_s,
+              static_cast<long long>(s.n_actions), static_cast<long long>(s.n_regrasps), s.dropped ? 1 : 0);
+  return success ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return do_main(argc, argv);
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("fatal: %s", e.what());
+    return 1;
+  }
+}

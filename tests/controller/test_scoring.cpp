@@ -1,0 +1,92 @@
+// Scoring from a synthetic LCM log: tracker error at capture time, goal errors when the controller
+// declares them reached, drops, and the plot/CSV writers.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "fg/common/channels.hpp"
+#include "fg/common/cube_faces.hpp"
+#include "fg/common/geometry.hpp"
+#include "fg/controller/scoring.hpp"
+#include "fglcm/controller_status_t.hpp"
+#include "fglcm/object_pose_t.hpp"
+#include "fglcm/plan_t.hpp"
+#include "fglcm/sim_truth_t.hpp"
+
+namespace {
+using namespace fg;
+constexpr double kDeg = M_PI / 180.0;
+
+template <class Msg>
+void write(lcm::LogFile& log, std::string_view channel, int64_t utime, const Msg& m) {
+  std::vector<uint8_t> buf(static_cast<size_t>(m.getEncodedSize()));
+  m.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  lcm::LogEvent e{};
+  e.timestamp = utime;
+  e.channel = std::string(channel);
+  e.datalen = static_cast<int32_t>(buf.size());
+  e.data = buf.data();
+  log.writeEvent(&e);
+}
+
+TEST(Scoring, ScoresASyntheticRun) {
+  const std::string dir = ::testing::TempDir() + "/fg_scoring";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/run.lcmlog";
+  const Eigen::Quaterniond goal_b = cube_face_orientation(1);
+  {
+    lcm::LogFile log(path, "w");
+    ASSERT_TRUE(log.good());
+    // 10 s: the object turns from A to 2 deg short of B over 8 s; the tracker is 1 deg off.
+    for (int k = 0; k <= 600; ++k) {
+      const int64_t t = k * 16667;
+      const double f = std::min(1.0, k / 480.0);
+      const Eigen::Quaterniond r = Eigen::Quaterniond::Identity().slerp(f, goal_b);
+      const Eigen::Quaterniond shortfall(Eigen::AngleAxisd(2.0 * kDeg * f, Eigen::Vector3d::UnitX()));
+      const Eigen::Quaterniond truth_r = shortfall * r;
+      fglcm::sim_truth_t tr{};
+      tr.utime = t;
+      quat_to_wxyz(truth_r, tr.object_orientation);
+      vec_to(Eigen::Vector3d(0, 0.001 * f, -0.1), tr.object_position);
+      write(log, channels::kSimTruth, t, tr);
+      fglcm::object_pose_t p{};
+      p.capture_utime = t;
+      p.utime = t + 20000;
+      quat_to_wxyz(Eigen::Quaterniond(Eigen::AngleAxisd(1.0 * kDeg, Eigen::Vector3d::UnitY())) * truth_r, p.orientation);
+      vec_to(Eigen::Vector3d(0.0005, 0.001 * f, -0.1), p.position);
+      p.tracking_state = fglcm::object_pose_t::STATE_TRACKING;
+      write(log, channels::kObjectPose, t + 20000, p);
+      fglcm::controller_status_t st{};
+      st.utime = t;
+      st.phase = k < 30 ? fglcm::controller_status_t::PHASE_GRASPING
+                        : (k < 540 ? fglcm::controller_status_t::PHASE_ORIENT : fglcm::controller_status_t::PHASE_DONE);
+      st.active_mode = (k / 60) % 2 ? fglcm::plan_t::MODE_ROT_Z : fglcm::plan_t::MODE_ROT_X;
+      st.n_actions = k / 30;
+      write(log, channels::kControllerStatus, t, st);
+    }
+  }
+  const auto s = controller::score_log(path, {controller::parse_orientation_goal("B")});
+  EXPECT_NEAR(s.tracker_err_deg, 1.0, 0.05);
+  EXPECT_NEAR(s.tracker_err_mm, 0.5, 0.05);
+  EXPECT_NEAR(s.final_err_deg, 2.0, 0.05);
+  ASSERT_EQ(s.goals.size(), 1u);
+  EXPECT_TRUE(s.goals[0].reached);
+  EXPECT_NEAR(s.goals[0].err_deg, 2.0, 0.05);
+  EXPECT_NEAR(s.goals[0].reached_t, 9.0, 0.05);
+  EXPECT_NEAR(s.total_time_s, 10.0, 0.01);
+  EXPECT_NEAR(s.final_pos_err_mm, 1.0 - 30.0 / 480.0, 0.05);  // drift since the grasp ended
+  EXPECT_FALSE(s.dropped);
+  EXPECT_EQ(s.n_actions, 20);
+  EXPECT_TRUE(controller::plot_trajectory(s, dir + "/trajectory.png", "synthetic"));
+  EXPECT_TRUE(controller::write_trajectory_csv(s, dir + "/trajectory.csv"));
+  EXPECT_GT(std::filesystem::file_size(dir + "/trajectory.png"), 10000u);
+}
+
+TEST(Scoring, AMissingLogIsAClearError) {
+  EXPECT_THROW(controller::score_log("/nonexistent/run.lcmlog", {controller::parse_orientation_goal("B")}),
+               std::runtime_error);
+}
+
+}  // namespace
