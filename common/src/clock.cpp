@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "fg/common/channels.hpp"
+#include "fg/common/lockstep.hpp"
 #include "fg/common/log.hpp"
 #include "fg/common/safe_subscriber.hpp"
 #include "fg/common/shutdown.hpp"
@@ -57,6 +58,7 @@ class RealTickSource final : public TickSource {
   void service(std::chrono::microseconds budget) override {
     bus_.wait_until(std::chrono::steady_clock::now() + budget, true);
   }
+  void leave() override {}
 
  private:
   Bus& bus_;
@@ -120,9 +122,16 @@ class LockstepTickSource final : public TickSource {
     // ack), so only ordinary messages are handled here.
     bus_.wait_until(std::chrono::steady_clock::now() + budget, true);
   }
+  void leave() override {
+    in_tick_ = false;
+    next_due_ = kLeavingUtime;
+    ack();
+    left_ = true;
+  }
 
  private:
   void on_clock(const fglcm::sim_clock_t& m) {
+    if (left_) return;
     if (have_tick_ && m.tick == current_.tick && m.utime == current_.utime) {
       // A repeat of the current tick (the master re-sends until everyone answered): answer again if the
       // work for it is already done.
@@ -158,6 +167,7 @@ class LockstepTickSource final : public TickSource {
   int64_t next_due_ = 0;
   int64_t index_ = 0;
   std::string reason_;
+  bool left_ = false;
 };
 
 }  // namespace

@@ -32,7 +32,16 @@ int8_t parse_process_name(const std::string& name) {
 
 LockstepMaster::LockstepMaster(Bus& bus, LockstepMasterOptions options)
     : bus_(bus), options_(std::move(options)), live_(options_.participants), acks_(bus, channels::kSimAck) {
-  acks_.set_callback([this](const fglcm::sim_ack_t& a) { last_ack_[a.participant] = a; });
+  acks_.set_callback([this](const fglcm::sim_ack_t& a) {
+    last_ack_[a.participant] = a;
+    if (a.next_due_utime == kLeavingUtime) {
+      const auto it = std::find(live_.begin(), live_.end(), a.participant);
+      if (it != live_.end()) {
+        FG_LOG_INFO("lockstep: %s left", process_name(a.participant).c_str());
+        live_.erase(it);
+      }
+    }
+  });
 }
 
 LockstepMaster::Result LockstepMaster::tick(int64_t utime, int64_t tick, int64_t next_utime) {

@@ -116,6 +116,36 @@ TEST(Lockstep, SilentParticipantIsDroppedAndSilentMasterStopsParticipants) {
   EXPECT_NE(controller.reason.find("silent"), std::string::npos) << controller.reason;
 }
 
+TEST(Lockstep, AParticipantThatLeavesIsNotWaitedFor) {
+  const std::string url = private_udpm_url(3);
+  fg::Bus bus(url);
+  fg::LockstepMasterOptions mo;
+  mo.participants = {fglcm::health_t::PROC_CONTROLLER};
+  mo.ack_timeout_s = 30.0;  // a wait for the departed participant would show as a stuck test
+  fg::LockstepMaster dut(bus, mo);
+  std::thread a([&] {
+    fg::Bus b(url);
+    fg::TickSourceOptions o;
+    o.mode = fg::ClockMode::kSim;
+    o.rate_hz = 100.0;
+    o.participant = fglcm::health_t::PROC_CONTROLLER;
+    auto ticks = fg::make_tick_source(b, o);
+    fg::TickSource::Tick t;
+    for (int i = 0; i < 3 && ticks->next(&t); ++i) ticks->done();
+    ticks->leave();
+  });
+  int64_t t = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int64_t k = 0; k < 50; ++k) {
+    const auto r = dut.tick(t, k, t + 10000);
+    ASSERT_TRUE(r.dropped.empty());
+    t = r.earliest_due_utime;
+  }
+  a.join();
+  EXPECT_TRUE(dut.live().empty());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+}
+
 TEST(Clock, ParseMode) {
   EXPECT_EQ(fg::parse_clock_mode("real"), fg::ClockMode::kReal);
   EXPECT_EQ(fg::parse_clock_mode("sim"), fg::ClockMode::kSim);

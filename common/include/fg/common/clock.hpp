@@ -51,6 +51,8 @@ class TickSource {
   // Services the bus for up to `budget` of wall time without blocking the lockstep (used while a tick
   // waits for a reply that must arrive before it is done, e.g. a plan).
   virtual void service(std::chrono::microseconds budget) = 0;
+  // Leaves the run for good (lockstep: tells the master not to wait for this process any more).
+  virtual void leave() = 0;
 };
 
 struct TickSourceOptions {

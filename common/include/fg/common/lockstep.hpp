@@ -15,6 +15,10 @@
 
 namespace fg {
 
+// A participant that sends an ack with this next_due_utime is leaving the run (it finished its job): the
+// master stops waiting for it.
+inline constexpr int64_t kLeavingUtime = INT64_MAX;
+
 struct LockstepMasterOptions {
   std::vector<int8_t> participants;  // health_t::PROC_* that must acknowledge every tick
   double startup_timeout_s = 60.0;   // wall seconds to wait for everyone's first ack
