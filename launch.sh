@@ -114,8 +114,11 @@ fi
 missing=()
 [ -x "$bin/planner" ] && start_proc planner "$bin/planner" --lcm-url "$lcm_url" || missing+=(planner)
 if [ "$driver" = sim ]; then
+  participants=()
+  [ "$clock" = sim ] && participants=(--participants tracker_sim,controller)
   [ -x "$bin/sim_driver" ] && start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --seed "$seed" || missing+=(sim_driver)
+    --object "$object" --start "$start" --seed "$seed" "${participants[@]}" ${perturb:+--perturb "$perturb"} \
+    || missing+=(sim_driver)
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
     --object "$object" --seed "$seed" || missing+=(tracker_sim)
 else
@@ -126,7 +129,7 @@ if [ -x "$bin/controller" ]; then
   goal_args=(--goal "$goal")
   [ -n "$sequence" ] && goal_args=(--sequence "$sequence")
   start_proc controller "$bin/controller" --lcm-url "$lcm_url" --clock "$clock" --object "$object" \
-    --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out" ${perturb:+--perturb "$perturb"}
+    --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out"
   controller_pid="${pids[-1]}"
 else
   missing+=(controller)
@@ -162,6 +165,14 @@ stop_all
 for i in "${!names[@]}"; do
   echo "[launch] ${names[$i]} log: $out/${names[$i]}.log" | sed "s|$root/||g"
 done
+goal_flags=(--goal "$goal")
+[ -n "$sequence" ] && goal_flags=(--sequence "$sequence")
+if [ -x "$bin/score_run" ] && [ -f "$out/run.lcmlog" ]; then
+  echo "[launch] scoring the run from its log (simulator truth)"
+  "$bin/score_run" --log "$out/run.lcmlog" --out "$out" --result "$out/controller_result.json" \
+    --object "$object" --start "$start" "${goal_flags[@]}" >"$out/score_run.log" 2>&1 || true
+  tail -n 1 "$out/score_run.log" | sed 's/^/[launch] /'
+fi
 if [ -f "$out/summary.json" ]; then
   echo "[launch] summary ($out/summary.json):"
   cat "$out/summary.json"

@@ -1,0 +1,8 @@
+# The whole stack as separate processes over a real LCM bus, in lockstep, on a small rotation.
+if(TARGET sim_driver AND TARGET tracker_sim AND TARGET planner AND TARGET controller AND TARGET score_run)
+  add_test(NAME e2e.small_rotation_lockstep
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_e2e.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.small_rotation_lockstep PROPERTIES LABELS e2e TIMEOUT 300 RUN_SERIAL TRUE)
+else()
+  message(STATUS "e2e: not every process is built yet; the end-to-end test is skipped")
+endif()

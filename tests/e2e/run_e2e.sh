@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# End to end: the four processes (sim_driver, tracker_sim, planner, controller) as separate processes
+# over a real LCM bus (UDP multicast, ttl=0, a port of this test's own), in lockstep, on a small rotation.
+# Passes if the run's summary.json (scored from simulator truth) says success.
+set -u
+root="$1"; build="$2"; shift 2
+out=$(mktemp -d)
+port=$((30000 + $$ % 20000))
+export FG_BUILD_DIR="$build"
+"$root/launch.sh" --no-build --clock sim --object cube --start A --goal 0.9848078,0,0,0.1736482 --seed 3 \
+  --duration 240 --out "$out" --lcm-url "udpm://239.255.76.70:$port?ttl=0" "$@"
+rc=$?
+echo "--- summary.json"; cat "$out/summary.json" 2>/dev/null || echo "(none)"
+for f in "$out"/*.log; do echo "--- $(basename "$f") (last lines)"; tail -n 15 "$f"; done
+if [ $rc -ne 0 ]; then echo "e2e: launch.sh exited $rc"; exit 1; fi
+grep -q '"success": true' "$out/summary.json" || { echo "e2e: not a success"; exit 1; }
+rm -rf "$out"
+echo "e2e: success"
