@@ -23,3 +23,6 @@ target_compile_definitions(fg_common PUBLIC
 # Prints the channel table as markdown (docs/ARCHITECTURE.md holds the same table; a test compares them).
 add_executable(fg_channels tools/channels_main.cpp)
 target_link_libraries(fg_channels PRIVATE fg::common)
+
+add_executable(fg_bus_probe tools/bus_probe_main.cpp)
+target_link_libraries(fg_bus_probe PRIVATE fg::common CLI11::CLI11)
