@@ -581,11 +581,22 @@ const StatusOut& HandDriver::cycle(Clock::time_point now) {
 }
 
 void HandDriver::stop() {
-  std::vector<std::pair<std::uint8_t, std::int64_t>> off;
-  for (std::size_t m = 0; m < kNumMotors; ++m) off.emplace_back(cfg_.motors[m].id, 0);
-  bus_.sync_write(x::kTorqueEnable, off);
-  for (auto& mo : motors_) mo.written_torque = false;
-  report("stopped: torque off on all servos");
+  // Unicast writes with status, so the exit report says whether each servo really went limp.
+  int confirmed = 0;
+  std::string missing;
+  for (std::size_t m = 0; m < kNumMotors; ++m) {
+    bool ok = false;
+    for (int attempt = 0; attempt < 3 && !ok; ++attempt) ok = bus_.write(cfg_.motors[m].id, x::kTorqueEnable, 0).ok;
+    motors_[m].written_torque = !ok && motors_[m].written_torque;
+    if (ok) {
+      ++confirmed;
+    } else {
+      missing += " " + motor_label(cfg_.motors[m].id);
+    }
+  }
+  absorb_events();
+  report("stopped: torque off confirmed on " + std::to_string(confirmed) + "/" + std::to_string(kNumMotors) +
+         " servos" + (missing.empty() ? std::string() : "; NOT confirmed:" + missing));
 }
 
 HealthOut HandDriver::health(Clock::time_point now) const {

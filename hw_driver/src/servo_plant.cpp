@@ -65,4 +65,25 @@ void FirstOrderPlant::advance(double dt_s) {
   }
 }
 
+void MailboxPlant::set_drive(std::size_t motor, const MotorDrive& drive) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  drive_.at(motor) = drive;
+}
+
+MotorState MailboxPlant::state(std::size_t motor) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return state_.at(motor);
+}
+
+std::vector<MotorDrive> MailboxPlant::drives() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return drive_;
+}
+
+void MailboxPlant::publish(const std::vector<MotorState>& states) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (states.size() != state_.size()) throw std::invalid_argument("MailboxPlant::publish: wrong number of motors");
+  state_ = states;
+}
+
 }  // namespace fg::hw_driver

@@ -1,9 +1,25 @@
-# hw_driver tests: protocol, fuzzing, virtual servo bus (pty) and the driver's fault handling. Fast.
+# hw_driver tests, all fast. Protocol and fuzzing run in parallel with anything; the tests that drive the
+# virtual servo bus in real time (reply deadlines, stale-command timing) run serially so a busy parallel
+# ctest cannot starve them.
 add_executable(test_hw_driver
   test_dxl_protocol.cpp
   test_dxl_fuzz.cpp
-  test_virtual_bus.cpp
-  test_hand_driver.cpp
 )
 target_link_libraries(test_hw_driver PRIVATE fg_hw_driver fg_dxl_virtual GTest::gtest_main)
 gtest_discover_tests(test_hw_driver PROPERTIES LABELS hw_driver TIMEOUT 60)
+
+add_executable(test_hw_driver_timing
+  test_virtual_bus.cpp
+  test_hand_driver.cpp
+)
+target_link_libraries(test_hw_driver_timing PRIVATE fg_hw_driver fg_dxl_virtual GTest::gtest_main)
+gtest_discover_tests(test_hw_driver_timing PROPERTIES LABELS hw_driver RUN_SERIAL TRUE TIMEOUT 60)
+
+# The process over LCM (needs the foundation and the hw_driver executable).
+if(TARGET hw_driver)
+  add_executable(test_hw_driver_process test_hw_driver_process.cpp)
+  target_link_libraries(test_hw_driver_process PRIVATE fg_dxl_virtual fg::common GTest::gtest_main)
+  target_compile_definitions(test_hw_driver_process PRIVATE HW_DRIVER_BIN="$<TARGET_FILE:hw_driver>")
+  add_dependencies(test_hw_driver_process hw_driver)
+  gtest_discover_tests(test_hw_driver_process PROPERTIES LABELS hw_driver RUN_SERIAL TRUE TIMEOUT 60)
+endif()

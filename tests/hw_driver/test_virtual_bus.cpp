@@ -2,10 +2,12 @@
 // watchdog, reboot, and each injected fault as HandBus classifies it.
 #include <gtest/gtest.h>
 
+#include <random>
 #include <thread>
 
 #include "fg/hw_driver/dxl/control_table.hpp"
 #include "fg/hw_driver/dxl/status.hpp"
+#include "fg/hw_driver/dxl/units.hpp"
 #include "fg/hw_driver/hand_bus.hpp"
 #include "fg/hw_driver/serial_port.hpp"
 #include "fg/hw_driver/virtual_servo_bus.hpp"
@@ -221,6 +223,43 @@ TEST(VirtualBus, SerialPortRejectsBadDevices) {
   EXPECT_THROW(SerialPort("/dev/null", 1000000), std::runtime_error);  // not a terminal
   Rig rig;
   EXPECT_THROW(SerialPort(rig.vbus.device_path(), 12345), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace fg::hw_driver
+
+namespace fg::hw_driver {
+namespace {
+
+// The glue a MuJoCo-backed bus uses: the servos' drives come out, the owner's motor states go in.
+TEST(VirtualBus, MailboxPlantCarriesDrivesOutAndStatesIn) {
+  auto plant = std::make_shared<MailboxPlant>(4);
+  VirtualBusOptions o;
+  VirtualServoBus vbus(o, plant);
+  SerialPort port(vbus.device_path(), 1000000);
+  HandBus dut(port, 0.0, 0.02);
+  namespace x = dxl::xm430;
+  ASSERT_TRUE(dut.write(2, x::kOperatingMode, x::kModeCurrentBasedPosition).ok);
+  ASSERT_TRUE(dut.write(2, x::kGoalCurrent, 372).ok);  // 1.0 A
+  ASSERT_TRUE(dut.write(2, x::kGoalPosition, 3000).ok);
+  ASSERT_TRUE(dut.write(2, x::kTorqueEnable, 1).ok);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const MotorDrive d = plant->drives()[1];
+  EXPECT_TRUE(d.torque_enabled);
+  EXPECT_NEAR(d.goal_position_rad, dxl::ticks_to_rad(3000), 1e-9);
+  EXPECT_NEAR(d.goal_current_a, 372 * 2.69e-3, 1e-9);
+  // The owner publishes what MuJoCo did; the bus reports it as Present Position.
+  std::vector<MotorState> states(4);
+  states[1].position_rad = dxl::ticks_to_rad(2500);
+  states[1].current_a = 0.5;
+  plant->publish(states);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto r = dut.sync_read(kPresentBlockAddress, kPresentBlockLength, {2});
+  ASSERT_TRUE(r[0].ok);
+  PresentSample s;
+  ASSERT_TRUE(decode_present_block(r[0].data, s));
+  EXPECT_EQ(s.position_ticks, 2500);
+  EXPECT_EQ(s.current_raw, dxl::amps_to_current_raw(0.5));
 }
 
 }  // namespace

@@ -67,4 +67,25 @@ class FirstOrderPlant : public ServoPlant {
   std::vector<double> stall_;
 };
 
+// A plant stepped by someone else (sim_driver's MuJoCo loop): the virtual bus thread leaves the servos'
+// drives here and reads back the motor states the owner last published. advance() does nothing, so the
+// owner's clock (real or lockstep) alone decides the physics. Thread-safe.
+class MailboxPlant : public ServoPlant {
+ public:
+  explicit MailboxPlant(std::size_t motors) : drive_(motors), state_(motors) {}
+  std::size_t num_motors() const override { return drive_.size(); }
+  void set_drive(std::size_t motor, const MotorDrive& drive) override;
+  MotorState state(std::size_t motor) const override;
+  void advance(double /*dt_s*/) override {}
+
+  // The owner's side: what the servos ask for now, and what the motors did.
+  std::vector<MotorDrive> drives() const;
+  void publish(const std::vector<MotorState>& states);
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<MotorDrive> drive_;
+  std::vector<MotorState> state_;
+};
+
 }  // namespace fg::hw_driver
