@@ -31,10 +31,14 @@ add_library(fg::planner_service ALIAS fg_planner_service)
 target_link_libraries(fg_planner_service PUBLIC fg::planner fg::lcmtypes PRIVATE fg::common)
 
 # fg::planner_node: the LCM transport of the service (subscribe PLAN_REQUEST, reply on PLAN).
-add_library(fg_planner_node src/node.cpp)
+add_library(fg_planner_node src/node.cpp src/realtime.cpp)
 add_library(fg::planner_node ALIAS fg_planner_node)
 target_link_libraries(fg_planner_node PUBLIC fg::planner_service fg::common)
 
 # The planner process (PLAN_REQUEST -> PLAN).
 add_executable(planner planner_main.cpp)
 target_link_libraries(planner PRIVATE fg::planner_node CLI11::CLI11)
+
+# Google Benchmark: both variants and the LCM request/reply round trip (prints its p99).
+add_executable(planner_microbench bench/planner_microbench.cpp)
+target_link_libraries(planner_microbench PRIVATE fg::planner_node benchmark::benchmark)

@@ -4,7 +4,8 @@
 // a datagram that does not even decode as plan_request_t is counted (it has no request_id to answer).
 // Health (counts of requests and rejects) goes out on HEALTH at 1 Hz and on change.
 //
-// Exit codes: 0 stopped by SIGINT/SIGTERM, 1 cannot open the LCM bus, 2 bad flag or configuration.
+// Exit codes: 0 stopped by SIGINT/SIGTERM, 1 cannot open the LCM bus, 2 bad flag or configuration (or
+// --rt_priority refused).
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -19,6 +20,7 @@
 #include "fg/common/log.hpp"
 #include "fg/common/shutdown.hpp"
 #include "fg/planner/node.hpp"
+#include "fg/planner/realtime.hpp"
 #include "fg/planner/service.hpp"
 
 namespace {
@@ -68,6 +70,11 @@ int do_main(int argc, char** argv) {
   CLI::App app{"Serves SO3Plan/TranslationPlan requests (PLAN_REQUEST -> PLAN) over LCM"};
   PlannerFlags f;
   app.add_option("--lcm-url", f.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else udpm with ttl=0)");
+  int rt_priority = 0;
+  app.add_option("--rt_priority", rt_priority,
+                 "SCHED_FIFO priority 1..99 for the serving thread (0 = normal time-sharing); needs CAP_SYS_NICE")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
   fg::ConfigBinder bind;
   bind.add("paper_min_step_deg", &f.paper_min_step_deg,
            "smallest sigma_R the paper variant accepts, deg (smaller requests get ERR_STEP)");
@@ -106,6 +113,14 @@ int do_main(int argc, char** argv) {
     return 2;
   }
 
+  if (rt_priority > 0) {
+    std::string rt_why;
+    if (!fg::planner::set_thread_realtime_priority(rt_priority, &rt_why)) {
+      FG_LOG_ERROR("cannot set real-time priority %d: %s", rt_priority, rt_why.c_str());
+      return 2;
+    }
+    FG_LOG_INFO("serving at SCHED_FIFO priority %d", rt_priority);
+  }
   fg::install_shutdown_handlers();
   std::unique_ptr<fg::Bus> bus;
   try {
