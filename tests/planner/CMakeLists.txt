@@ -23,3 +23,10 @@ add_test(NAME planner_cli
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
 set_tests_properties(planner_cli PROPERTIES LABELS planner TIMEOUT 120)
+
+# The planner process as a child process over udpm (ttl=0, private port).
+add_executable(planner_process_test test_planner_process.cpp)
+target_link_libraries(planner_process_test PRIVATE fg::common GTest::gtest_main)
+target_compile_definitions(planner_process_test PRIVATE PLANNER_EXE="$<TARGET_FILE:planner>")
+add_dependencies(planner_process_test planner)
+gtest_discover_tests(planner_process_test PROPERTIES LABELS planner TIMEOUT 60 DISCOVERY_TIMEOUT 30)
