@@ -27,7 +27,7 @@
 <mujoco model="model_q">
   <compiler angle="radian" autolimits="false"/>
   <option timestep="0.001" integrator="Euler" solver="Newton" tolerance="1e-10" iterations="100"
-          cone="elliptic" impratio="30" gravity="0 0 -9.81"/>
+          cone="elliptic" impratio="30" noslip_iterations="3" gravity="0 0 -9.81"/>
   <size nconmax="300" njmax="1500" nstack="3000000"/>
   <visual>
     <global offwidth="1280" offheight="960"/>

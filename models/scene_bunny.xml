@@ -1,5 +1,5 @@
 <!--
-  Model Q holding the Stanford bunny (npm package bunny) scaled to 60 mm, upright, long axis along y; convex
+  Model Q holding the Stanford bunny (npm package bunny) scaled to 60 mm, upright, long axis along x; convex
   pieces from make_assets (the ears and the gap between them stay in the physics).
   Generated meshes and textures (make_assets) live in assets/ next to the copy of this file in the build
   tree's models/ directory; this file includes assets/bunny_assets.xml (meshes, texture, material) and
@@ -17,7 +17,7 @@
     <body name="pedestal" mocap="true" pos="0 0 -0.15056">
       <geom name="pedestal" class="stand" type="box" size="0.025 0.025 0.015" pos="0 0 -0.015"/>
     </body>
-    <body name="object" pos="0 0 -0.130">
+    <body name="object" pos="0 0 -0.13">
       <freejoint name="object"/>
       <include file="assets/bunny_body.xml"/>
     </body>

@@ -17,7 +17,7 @@
     <body name="pedestal" mocap="true" pos="0 0 -0.155">
       <geom name="pedestal" class="stand" type="box" size="0.025 0.025 0.015" pos="0 0 -0.015"/>
     </body>
-    <body name="object" pos="0 0 -0.130">
+    <body name="object" pos="0 0 -0.13">
       <freejoint name="object"/>
       <include file="assets/cube_body.xml"/>
     </body>

@@ -1,5 +1,5 @@
 <!--
-  Model Q holding the COLLADA duck (Debian assimp-testmodels) scaled to 60 mm long, upright, long axis along y;
+  Model Q holding the COLLADA duck (Debian assimp-testmodels) scaled to 60 mm long, upright, long axis along x;
   convex pieces from make_assets (the head and neck stay concave in the physics).
   Generated meshes and textures (make_assets) live in assets/ next to the copy of this file in the build
   tree's models/ directory; this file includes assets/duck_assets.xml (meshes, texture, material) and
@@ -17,7 +17,7 @@
     <body name="pedestal" mocap="true" pos="0 0 -0.15092">
       <geom name="pedestal" class="stand" type="box" size="0.025 0.025 0.015" pos="0 0 -0.015"/>
     </body>
-    <body name="object" pos="0 0 -0.130">
+    <body name="object" pos="0 0 -0.13">
       <freejoint name="object"/>
       <include file="assets/duck_body.xml"/>
     </body>

@@ -1,6 +1,6 @@
 <!--
   Model Q holding the toy truck (CesiumMilkTruck, glTF, Debian assimp-testmodels) scaled to 65 mm long, wheels
-  down, long axis along y; convex pieces from make_assets.
+  down, long axis along x; convex pieces from make_assets.
   Generated meshes and textures (make_assets) live in assets/ next to the copy of this file in the build
   tree's models/ directory; this file includes assets/truck_assets.xml (meshes, texture, material) and
   assets/truck_body.xml (mass properties, collision pieces, visual mesh).
@@ -14,10 +14,10 @@
 
   <worldbody>
     <geom name="floor" type="plane" size="0.4 0.4 0.01" pos="0 0 -0.32" class="stand" rgba="0.8 0.8 0.82 1"/>
-    <body name="pedestal" mocap="true" pos="0 0 -0.15295">
+    <body name="pedestal" mocap="true" pos="0 0 -0.14495">
       <geom name="pedestal" class="stand" type="box" size="0.025 0.025 0.015" pos="0 0 -0.015"/>
     </body>
-    <body name="object" pos="0 0 -0.130">
+    <body name="object" pos="0 0 -0.122">
       <freejoint name="object"/>
       <include file="assets/truck_body.xml"/>
     </body>

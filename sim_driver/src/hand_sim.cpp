@@ -332,6 +332,38 @@ int HandSim::object_hand_contacts() const {
   return n;
 }
 
+double HandSim::pad_slip_speed(int finger, bool* in_contact) const {
+  const int pad = pad_geom_.at(finger - 1);
+  double worst = 0.0;
+  bool touching = false;
+  auto point_velocity = [&](int body, const mjtNum* point, mjtNum out[3]) {
+    mjtNum vel[6];
+    mj_objectVelocity(m_, d_, mjOBJ_BODY, body, vel, 0);  // [angular, linear at the body origin], world
+    const mjtNum r[3] = {point[0] - d_->xpos[3 * body], point[1] - d_->xpos[3 * body + 1],
+                         point[2] - d_->xpos[3 * body + 2]};
+    mjtNum wxr[3];
+    mju_cross(wxr, vel, r);
+    for (int i = 0; i < 3; ++i) out[i] = vel[3 + i] + wxr[i];
+  };
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& con = d_->contact[c];
+    const bool mine = (con.geom1 == pad && m_->geom_bodyid[con.geom2] == object_body_) ||
+                      (con.geom2 == pad && m_->geom_bodyid[con.geom1] == object_body_);
+    if (!mine) continue;
+    touching = true;
+    mjtNum va[3], vb[3];
+    point_velocity(m_->geom_bodyid[pad], con.pos, va);
+    point_velocity(object_body_, con.pos, vb);
+    mjtNum rel[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
+    const mjtNum* n = con.frame;  // first row: contact normal
+    const mjtNum vn = mju_dot3(rel, n);
+    for (int i = 0; i < 3; ++i) rel[i] -= vn * n[i];
+    worst = std::max(worst, static_cast<double>(mju_norm3(rel)));
+  }
+  if (in_contact) *in_contact = touching;
+  return worst;
+}
+
 double HandSim::object_lowest_z() const {
   double lowest = 1e9;
   for (int g = 0; g < m_->ngeom; ++g) {

@@ -124,9 +124,9 @@ void y_up_to_z_up(Mesh* mesh) {
   for (auto& v : mesh->vertices) v = Eigen::Vector3d(v.x(), -v.z(), v.y());
 }
 
-void long_axis_along_y(Mesh* mesh) {
+void long_axis_along_x(Mesh* mesh) {
   const Eigen::Vector3d ext = mesh->bbox_max() - mesh->bbox_min();
-  if (ext.x() <= ext.y()) return;
+  if (ext.x() >= ext.y()) return;
   for (auto& v : mesh->vertices) v = Eigen::Vector3d(-v.y(), v.x(), v.z());
 }
 

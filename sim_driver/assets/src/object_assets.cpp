@@ -139,7 +139,7 @@ ObjectReport build_mesh_object(const fs::path& out, const std::string& name, Mes
   ObjectReport r;
   r.name = name;
   y_up_to_z_up(&mesh);
-  long_axis_along_y(&mesh);
+  long_axis_along_x(&mesh);
   const double scale = scale_to_size(&mesh, size);
   VoxelGrid grid = voxelize(mesh, opt.voxels_on_longest);
   const MassProperties mp = mass_properties(grid, opt.density);

@@ -6,16 +6,19 @@
 // its centre of mass, the centre of mass hanging a few mm below the pinch axle (a stable pendulum on the
 // nearly torsion-free pads); fingers 3-4 open. Hand-over ("push pair"): fingers 3-4 close on the pinched
 // object, then the rotary pair opens, leaving the object held by 3-4 alone (the regrasp of the yaw gait).
+// All four: the pinch plus fingers 3-4 closed (the moment of a hand-over, and the steadiest hold of an
+// irregular object: a differential pinch alone lets an off-centre object walk sideways).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fg/sim/hand_sim.hpp"
 #include "fg/sim/motor_command.hpp"
 
 namespace fg::sim {
 
-enum class HoldPair { kRotaryPair, kPushPair };
+enum class HoldPair { kRotaryPair, kPushPair, kAllFour };
 const char* to_string(HoldPair pair);
 
 struct GraspParams {
@@ -29,6 +32,10 @@ struct GraspParams {
 
 // The grasp that suits each object.
 GraspParams grasp_params(const std::string& object);
+// The holds that keep each object against gravity (tested): the cube, sphere and truck by either pair
+// alone; the duck and the bunny, whose flanks are curved, by the rotary pair (fingers 3-4's pads are
+// made slippery, friction 0.3, for the yaw gait's slip to square, and cannot hold them alone).
+std::vector<HoldPair> suitable_holds(const std::string& object);
 
 class ScriptedGrasp {
  public:
@@ -46,14 +53,19 @@ class ScriptedGrasp {
 
 struct HoldResult {
   bool dropped = false;
-  double slip_mm = 0.0;          // largest motion of a holding pad over the object's surface (object frame)
+  double slip_mm = 0.0;          // largest sliding distance of a holding pad over the object (integral of
+                                 // the tangential relative speed at its contacts)
+  bool contact_lost = false;     // a holding pad lost its contact during the hold
   double displacement_mm = 0.0;  // largest motion of the object (hand frame) during the hold
   double rotation_deg = 0.0;     // largest rotation of the object during the hold
   int contacts_end = 0;          // object-hand contacts at the end
   double sim_seconds = 0.0;
 };
 
-// Runs the scripted grasp from reset, then holds for `hold_s` and measures slip from the settled time.
+// Runs the scripted grasp from reset (the object at its scene placement, or at `start` if given), then
+// holds for `hold_s` and measures slip from the settled time.
+HoldResult run_hold_trial(HandSim* sim, HoldPair pair, double hold_s, const GraspParams& params,
+                          const Pose* start = nullptr);
 HoldResult run_hold_trial(HandSim* sim, HoldPair pair, double hold_s);
 
 }  // namespace fg::sim

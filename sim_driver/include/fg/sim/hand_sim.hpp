@@ -115,8 +115,12 @@ class HandSim {
   std::vector<GeomState> hand_geoms() const;   // palm, fingers, pedestal (not the object, not the floor)
   // Centre of finger i's (1..4) pad in the object frame, m (for slip measurement).
   Vec3 pad_in_object(int finger) const;
-  // Number of contacts between the object and the fingers' pads / any hand geom.
+  // Number of contacts between the object and any hand geom.
   int object_hand_contacts() const;
+  // Largest sliding speed (m/s) between finger i's (1..4) pad and the object over their contacts: the
+  // relative velocity at the contact point projected on the contact plane (rolling and spinning about
+  // the normal do not count). 0 without contact; *in_contact tells which.
+  double pad_slip_speed(int finger, bool* in_contact = nullptr) const;
 
   double time() const;
   double timestep() const;

@@ -32,8 +32,9 @@ Mesh parse_bunny_module(const std::string& js_text);
 
 // Converts a y-up mesh (glTF, COLLADA after import, the bunny) to z-up: rotation of +90 deg about x.
 void y_up_to_z_up(Mesh* mesh);
-// Rotates about z by 90 deg if needed so the longest horizontal extent lies along y.
-void long_axis_along_y(Mesh* mesh);
+// Rotates about z by 90 deg if needed so the longest horizontal extent lies along x (the rotary pair
+// pinches the long way, fingers 3-4 take the flatter sides).
+void long_axis_along_x(Mesh* mesh);
 // Uniform scale so the largest bounding-box extent equals `size` (m). Returns the scale factor.
 double scale_to_size(Mesh* mesh, double size);
 void translate(Mesh* mesh, const Eigen::Vector3d& offset);
