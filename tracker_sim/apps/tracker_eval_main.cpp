@@ -2,6 +2,7 @@
 // turning about every axis with fingers occluding it) and prints the error and CPU figures. The tracker runs
 // from its own previous estimates; truth only feeds the renderer and the scoring. Last line, exactly:
 //   median_mm=A median_deg=B p95_mm=C p95_deg=D mean_ms=E lost=F
+// Times are CPU time of the one thread doing render + estimate (mean_ms), wall time printed alongside.
 // Exit code: 0 ran (figures printed), 2 bad flags or unusable mesh.
 #include "fg/tracker_sim/eval_scene.hpp"
 #include "fg/tracker_sim/objects.hpp"
@@ -20,11 +21,19 @@
 #include <iostream>
 #include <limits>
 #include <random>
+#include <ctime>
 #include <vector>
 
 namespace {
 
 using fg::tracker_sim::TrackState;
+
+// CPU time of this thread, ms: the per-frame cost on one core, unaffected by other processes sharing it.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -59,7 +68,8 @@ int do_main(int argc, char** argv) {
   std::string object = "cube";
   int frames = 2000;
   uint64_t seed = 1;
-  std::string asset_dir;
+  std::string asset_dir = FG_TRACKER_ASSET_DIR;
+  bool builtin = false;
   std::string frames_dir;
   int frame_every = 200;
   int inject_bad_every = 0;
@@ -70,7 +80,9 @@ int do_main(int argc, char** argv) {
   app.add_option("--object", object, "object name: cube, sphere, truck, duck, bunny");
   app.add_option("--frames", frames, "number of camera frames at 60 Hz (count)")->check(CLI::Range(1, 10000000));
   app.add_option("--seed", seed, "random seed of the motion, initial error and sensor noise");
-  app.add_option("--asset-dir", asset_dir, "directory of the simulator's object assets (empty: built-in fallbacks)");
+  app.add_option("--asset-dir", asset_dir, "directory of the simulator's generated object assets (make_assets)");
+  app.add_flag("--builtin-objects", builtin,
+               "use the built-in procedural cube/sphere and packaged truck/duck instead of the simulator's assets");
   app.add_option("--write-frames", frames_dir, "write sample frames (colour | depth PNG) into this directory");
   app.add_option("--frame-every", frame_every, "write one sample frame every this many frames (count)")
       ->check(CLI::Range(1, 1000000));
@@ -88,7 +100,7 @@ int do_main(int argc, char** argv) {
 
   fg::tracker_sim::ObjectMesh mesh;
   try {
-    mesh = fg::tracker_sim::load_object(object, asset_dir);
+    mesh = fg::tracker_sim::load_object(object, builtin ? std::string() : asset_dir);
   } catch (const std::exception& e) {
     std::cerr << "tracker_eval: " << e.what() << "\n";
     return 2;
@@ -126,6 +138,7 @@ int do_main(int argc, char** argv) {
   std::vector<double> err_deg;
   std::vector<double> cpu_ms;
   std::vector<double> render_ms;
+  std::vector<double> wall_ms;
   int64_t lost_frames = 0;
   int64_t loss_events = 0;
   int64_t init_frames = 0;
@@ -157,18 +170,21 @@ int do_main(int argc, char** argv) {
       continue;
     }
     const auto t0 = clock::now();
+    const double c0 = thread_cpu_ms();
     camera.capture(truth, tracker.requested_roi(), frame);
-    const auto t1 = clock::now();
+    const double c1 = thread_cpu_ms();
     const fg::tracker_sim::TrackResult r = tracker.update(frame);
+    const double c2 = thread_cpu_ms();
     const auto t2 = clock::now();
-    const double ms_render = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    const double ms_total = std::chrono::duration<double, std::milli>(t2 - t0).count();
+    const double ms_render = c1 - c0;
+    const double ms_total = c2 - c0;
     if (r.state == TrackState::kTracking) locked = true;
     if (!locked) {
       ++init_frames;
     } else {
       cpu_ms.push_back(ms_total);
       render_ms.push_back(ms_render);
+      wall_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
       if (r.state != TrackState::kTracking) ++lost_frames;
       if (r.state == TrackState::kLost && prev != TrackState::kLost) ++loss_events;
       const Eigen::Isometry3d& gt = truth.object_pose_H;
@@ -216,10 +232,10 @@ int do_main(int argc, char** argv) {
   }
   const double occ_pct = total_samples > 0 ? 100.0 * static_cast<double>(occluded_samples) / total_samples : 0.0;
   std::printf("object=%s frames=%d seed=%llu init_frames=%lld loss_events=%lld rejected=%lld occluded_pct=%.1f "
-              "render_mean_ms=%.3f p95_ms=%.3f mesh_triangles=%zu\n",
+              "render_mean_ms=%.3f cpu_p95_ms=%.3f wall_mean_ms=%.3f mesh_triangles=%zu\n",
               object.c_str(), frames, static_cast<unsigned long long>(seed), static_cast<long long>(init_frames),
               static_cast<long long>(loss_events), static_cast<long long>(rejected), occ_pct, mean(render_ms),
-              percentile(cpu_ms, 0.95), mesh.triangles.size());
+              percentile(cpu_ms, 0.95), mean(wall_ms), mesh.triangles.size());
   std::printf("median_mm=%.3f median_deg=%.3f p95_mm=%.3f p95_deg=%.3f mean_ms=%.3f lost=%lld\n",
               percentile(err_mm, 0.5), percentile(err_deg, 0.5), percentile(err_mm, 0.95), percentile(err_deg, 0.95),
               mean(cpu_ms), static_cast<long long>(locked ? lost_frames : frames));

@@ -59,7 +59,10 @@ SceneTruth ScriptedMotion::at(int64_t frame) const {
   palm.pose_H.translation() = Eigen::Vector3d(0, 0, 0.008);
   palm.colour = Eigen::Vector3f(0.30F, 0.30F, 0.33F);
   truth.occluders.push_back(palm);
-  const double yaw = cfg_.palm_yaw_amplitude_deg * M_PI / 180.0 * std::sin(0.3 * t + phase_[1]);
+  // The rotary pair sweeps across the camera's side (the camera sits at azimuth ~35 deg), so a finger passes
+  // in front of the object regularly.
+  const double yaw =
+      (cfg_.palm_yaw_mean_deg + cfg_.palm_yaw_amplitude_deg * std::sin(0.3 * t + phase_[1])) * M_PI / 180.0;
   const double angles[4] = {yaw, yaw + M_PI, M_PI / 2, -M_PI / 2};
   const double base_r[4] = {0.022, 0.022, 0.038, 0.038};
   for (int f = 0; f < 4; ++f) {
@@ -70,10 +73,10 @@ SceneTruth ScriptedMotion::at(int64_t frame) const {
     const Eigen::Vector3d tip = c + (0.75 * radius_ + 0.01 + squeeze) * dir + Eigen::Vector3d(0, 0, 0.004 * f - 0.006);
     const Eigen::Vector3d knuckle = 0.5 * (base + tip) + 0.022 * dir;
     truth.occluders.push_back(capsule_between(base, knuckle, 0.009, finger_colour));
-    truth.occluders.push_back(capsule_between(knuckle, tip, 0.008, finger_colour));
+    truth.occluders.push_back(capsule_between(knuckle, tip, 0.0095, finger_colour));
     Occluder pad;
     pad.type = GeomType::kSphere;
-    pad.size = Eigen::Vector3d(0.0085, 0, 0);
+    pad.size = Eigen::Vector3d(0.011, 0, 0);
     pad.pose_H.translation() = tip;
     pad.colour = pad_colour;
     truth.occluders.push_back(pad);

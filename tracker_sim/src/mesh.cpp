@@ -349,6 +349,21 @@ ObjectMesh load_mesh_file(const std::string& path, const MeshLoadOptions& option
     }
   }
   if (mesh.triangles.empty()) throw std::runtime_error("mesh " + path + " has no triangles");
+  if (!options.texture_path.empty()) {
+    cv::Mat img = cv::imread(options.texture_path, cv::IMREAD_COLOR);
+    if (img.empty()) throw std::runtime_error("mesh " + path + ": cannot read texture " + options.texture_path);
+    mesh.textures.push_back(img);
+    for (auto& m : mesh.materials) {
+      if (m.texture < 0) {
+        m.texture = static_cast<int>(mesh.textures.size()) - 1;
+        m.colour = Eigen::Vector3f(1, 1, 1);
+      }
+    }
+  } else if (options.default_colour.minCoeff() >= 0) {
+    for (auto& m : mesh.materials) {
+      if (m.texture < 0) m.colour = options.default_colour;
+    }
+  }
   if (mesh.textures.empty()) mesh.uvs.clear();
   for (auto& n : mesh.normals) {
     const float len = n.norm();

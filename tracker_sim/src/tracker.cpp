@@ -1,12 +1,9 @@
 // Render-and-compare pose tracker (see tracker.hpp).
 #include "fg/tracker_sim/tracker.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 
@@ -101,6 +98,10 @@ PoseTracker::PoseTracker(ObjectMesh mesh, const PinholeCamera& cam, const Eigen:
   if (cfg_.max_model_points < 50 || cfg_.iterations < 1 || cfg_.reinit_iterations < 2)
     throw std::invalid_argument("tracker: max_model_points >= 50 and iterations >= 1 required");
   radius_ = mesh_.bounding_radius();
+  // Vertices bounding the silhouette: all of them up to a few thousand, else an even subsample (the margin
+  // covers what a subsample misses).
+  const size_t stride = std::max<size_t>(1, mesh_.vertices.size() / 3000);
+  for (size_t i = 0; i < mesh_.vertices.size(); i += stride) roi_vertices_.push_back(mesh_.vertices[i]);
   build_hypotheses();
 }
 
@@ -131,8 +132,25 @@ void PoseTracker::initialize(const Eigen::Isometry3d& prior_pose_H) {
 cv::Rect PoseTracker::requested_roi() const {
   if (!initialized_) return cam_.full();
   if (state_ == TrackState::kTracking) {
+    // The predicted silhouette's bounding box (from the mesh's vertices) plus a margin: about a third of the
+    // bounding sphere's square for a cube, and both camera and tracker cost scale with it.
     const Eigen::Isometry3d pred = velocity_C_ * estimate_C_;
-    return sphere_roi(cam_, pred.translation(), radius_, cfg_.roi_margin_px);
+    const Eigen::Isometry3f T = pred.cast<float>();
+    float x0 = 1e9F, y0 = 1e9F, x1 = -1e9F, y1 = -1e9F;
+    for (const Eigen::Vector3f& v : roi_vertices_) {
+      const Eigen::Vector3f p = T * v;
+      if (p.z() < 0.05F) return sphere_roi(cam_, pred.translation(), radius_, cfg_.roi_margin_px);
+      const float u = static_cast<float>(cam_.fx) * p.x() / p.z();
+      const float w = static_cast<float>(cam_.fy) * p.y() / p.z();
+      x0 = std::min(x0, u);
+      x1 = std::max(x1, u);
+      y0 = std::min(y0, w);
+      y1 = std::max(y1, w);
+    }
+    const int m = cfg_.roi_margin_px;
+    const cv::Rect r(static_cast<int>(std::floor(x0 + cam_.cx)) - m, static_cast<int>(std::floor(y0 + cam_.cy)) - m,
+                     static_cast<int>(std::ceil(x1 - x0)) + 2 * m + 2, static_cast<int>(std::ceil(y1 - y0)) + 2 * m + 2);
+    return r & cam_.full();
   }
   // Searching: a generous window around where the object was last seen.
   const cv::Rect r = sphere_roi(cam_, anchor_C_.translation(), 2.5 * radius_, cfg_.roi_margin_px);
@@ -269,8 +287,9 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
     Eigen::Matrix<float, 6, 1> J;
     const Eigen::Vector3f arm = p - t;
     twist_row(arm, n, J);
-    H.noalias() += (J * (w * J.transpose())).cast<double>();
-    g.noalias() += (J * (w * r)).cast<double>();
+    const Eigen::Matrix<double, 6, 1> Jd = J.cast<double>();
+    H.selfadjointView<Eigen::Upper>().rankUpdate(Jd, static_cast<double>(w));
+    g.noalias() += Jd * static_cast<double>(w * r);
 
     // Photometric term at the exact projection (bilinear), only where depth confirmed the object.
     const float lx = u - static_cast<float>(rx0);
@@ -296,11 +315,12 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
       const float arc = std::abs(rc);
       const float w2 = (arc < huber_c ? 1.0F : huber_c / arc) * wc * s.colour_weight;
       twist_row(arm, G, J);
-      H.noalias() += (J * (w2 * J.transpose())).cast<double>();
-      g.noalias() += (J * (w2 * rc)).cast<double>();
+      const Eigen::Matrix<double, 6, 1> Jc = J.cast<double>();
+      H.selfadjointView<Eigen::Upper>().rankUpdate(Jc, static_cast<double>(w2));
+      g.noalias() += Jc * static_cast<double>(w2 * rc);
     }
   }
-  st.H += H;
+  st.H += H.selfadjointView<Eigen::Upper>();
   st.g += g;
 }
 
@@ -333,9 +353,6 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
         bias_[c] = std::clamp(mi - a * mm, -80.0, 80.0);
       }
     }
-    if (std::getenv("FG_TRACKER_DEBUG") != nullptr)
-      std::fprintf(stderr, "it=%d inl=%d out=%d miss=%d occ=%d hole=%d outside=%d n=%zu\n", it, st.inliers, st.outliers,
-                   st.misses, st.occluded, st.holes, st.outside, samples_.size());
     if (it == iterations) break;  // final pass only measures
     if (st.inliers + st.outliers < 12) break;
     Matrix6d H = st.H;
@@ -355,11 +372,6 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     H.diagonal().array() += lambda;
     const Vector6d xi = H.ldlt().solve(-gvec);
     if (!xi.allFinite()) break;
-    if (std::getenv("FG_TRACKER_DEBUG") != nullptr) {
-      Eigen::SelfAdjointEigenSolver<Matrix6d> es(st.H);
-      std::fprintf(stderr, "  xi=%g %g %g | %g %g %g  eig=%g..%g\n", xi[0], xi[1], xi[2], xi[3], xi[4], xi[5],
-                   es.eigenvalues()[0], es.eigenvalues()[5]);
-    }
     // Clamp a single step (protects against a degenerate system).
     Vector6d step = xi;
     const double rot = step.head<3>().norm();
@@ -367,7 +379,7 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     const double tr = step.tail<3>().norm();
     if (tr > 0.01) step.tail<3>() *= 0.01 / tr;
     T = apply_update(step, T);
-    if (!wide && rot < 2e-5 && tr < 2e-6) {
+    if (!wide && rot < 1e-4 && tr < 1e-5) {  // 0.006 deg, 0.01 mm: converged
       st = Stats();
       accumulate(T, cfg_.occlusion_gate_m, cfg_.background_gate_m, false, frame, st);
       break;

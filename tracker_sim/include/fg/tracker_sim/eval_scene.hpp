@@ -18,7 +18,8 @@ struct MotionConfig {
   double segment_s = 10.0;          // one full turn per segment
   double wander_m = 0.004;          // translation wander amplitude, m
   Eigen::Vector3d centre_H{0.0, 0.0, -0.10};
-  double palm_yaw_amplitude_deg = 30.0;
+  double palm_yaw_mean_deg = 30.0;
+  double palm_yaw_amplitude_deg = 45.0;
 };
 
 class ScriptedMotion {

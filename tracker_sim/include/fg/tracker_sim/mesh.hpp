@@ -56,6 +56,11 @@ struct MeshLoadOptions {
   double normalise_to_size_m = 0.0;
   // Vertex clustering cell size (m) applied when the mesh has more than max_triangles (0 = never simplify).
   int max_triangles = 12000;
+  // A texture image applied to every material of a mesh that has UVs but names no texture (the simulator's
+  // OBJ files carry UVs and no MTL); empty = none.
+  std::string texture_path;
+  // Albedo of untextured materials when the file names none (RGB 0..1); negative = keep the file's.
+  Eigen::Vector3f default_colour{-1.0F, -1.0F, -1.0F};
 };
 
 // Loads a mesh file through Assimp (OBJ, glTF, COLLADA, STL, PLY ...) with its diffuse/base-colour textures

@@ -44,7 +44,7 @@ struct TrackerConfig {
   double prior_rotation = 3e3;       // motion-prior stiffness on rotation, 1/rad^2 (in depth-weight units)
   double prior_translation = 1e4;    // motion-prior stiffness on translation, 1/m^2
   double damping = 1e-6;             // Levenberg damping relative to the Hessian diagonal
-  int roi_margin_px = 18;            // read-out margin around the predicted object, px
+  int roi_margin_px = 10;            // read-out margin around the predicted object, px
   double inlier_m = 0.003;           // |point-to-plane| below this counts as support
   int min_inliers = 50;
   double lost_quality = 0.35;        // below: a bad frame
@@ -132,6 +132,7 @@ class PoseTracker {
   std::vector<Eigen::Matrix3d> hypotheses_;
   size_t next_hypothesis_ = 0;
 
+  std::vector<Eigen::Vector3f> roi_vertices_;  // vertices whose projection bounds the read-out region
   ZBuffer zbuf_;
   std::vector<Eigen::Vector3f> verts_C_;
   std::vector<Sample> samples_;
