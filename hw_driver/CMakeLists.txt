@@ -28,9 +28,10 @@ add_library(fg_hw_driver STATIC
   src/config.cpp
   src/hand_bus.cpp
   src/driver_core.cpp
+  src/realtime.cpp
 )
 add_library(fg::hw_driver ALIAS fg_hw_driver)
-target_link_libraries(fg_hw_driver PUBLIC fg_dxl nlohmann_json::nlohmann_json)
+target_link_libraries(fg_hw_driver PUBLIC fg_dxl nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(fg_hw_driver PUBLIC FG_HW_DRIVER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
 # The driver process (needs the foundation's common library and message types).

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "fg/hw_driver/driver_core.hpp"
 #include "fg/hw_driver/dxl/units.hpp"
 #include "fg/hw_driver/hand_bus.hpp"
+#include "fg/hw_driver/realtime.hpp"
 #include "fg/hw_driver/serial_port.hpp"
 #include "fg/hw_driver/virtual_servo_bus.hpp"
 
@@ -91,17 +93,31 @@ Figures run(hw::HandDriver& driver, double seconds, double rate_hz) {
   return f;
 }
 
+std::string load_average() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "unknown";
+  char buf[64] = {0};
+  const bool ok = std::fgets(buf, sizeof buf, f) != nullptr;
+  std::fclose(f);
+  if (!ok) return "unknown";
+  std::string s(buf);
+  const auto third = s.find(' ', s.find(' ', s.find(' ') + 1) + 1);
+  return s.substr(0, third) + " (1/5/15 min)";
+}
+
 int do_main(int argc, char** argv) {
   int baud = 1000000;
   double seconds = 3.0;
   double rate_hz = 200.0;
   double budget_us = 2000.0;
+  int rt_priority = 0;
   CLI::App app{"hw_driver bench: bus time per cycle from bytes on the wire, and the sustained cycle rate "
                "against the virtual servo bus"};
   app.add_option("--baud", baud, "bus rate, bit/s");
   app.add_option("--seconds", seconds, "length of each virtual-bus run, s");
   app.add_option("--rate", rate_hz, "scheduled cycle rate and the rate target, Hz");
   app.add_option("--budget-us", budget_us, "bus-time budget of one cycle, us");
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of the driver loop and the virtual bus thread (0 = normal)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -155,6 +171,11 @@ int do_main(int argc, char** argv) {
   auto plant = std::make_shared<hw::FirstOrderPlant>(n);
   hw::VirtualBusOptions vo;
   vo.baud = baud;
+  vo.rt_priority = rt_priority;
+  if (rt_priority > 0) {
+    std::string why;
+    if (!hw::set_realtime_priority(rt_priority, &why)) std::printf("note: %s; running with normal scheduling\n", why.c_str());
+  }
   hw::VirtualServoBus vbus(vo, plant);
   hw::HwDriverConfig cfg;
   cfg.port = vbus.device_path();
@@ -173,6 +194,8 @@ int do_main(int argc, char** argv) {
               free.rate_hz, free.cycles, free.mean_us, free.p99_us, free.max_us, free.bytes_per_cycle, free.max_bus_us,
               free.bus_errors);
   const Figures sched = run(driver, seconds, rate_hz);
+  std::printf("machine load while measuring: %s; scheduling: %s\n", load_average().c_str(),
+              rt_priority > 0 ? ("SCHED_FIFO " + std::to_string(rt_priority)).c_str() : "normal");
   std::printf("virtual bus, scheduled at %.0f Hz: %.1f Hz achieved over %ld cycles, %ld overruns (cycle mean %.0f us, "
               "p99 %.0f us, max %.0f us; %lld bus errors)\n",
               rate_hz, sched.rate_hz, sched.cycles, sched.overruns, sched.mean_us, sched.p99_us, sched.max_us,

@@ -24,6 +24,7 @@
 #include "fg/hw_driver/config.hpp"
 #include "fg/hw_driver/driver_core.hpp"
 #include "fg/hw_driver/hand_bus.hpp"
+#include "fg/hw_driver/realtime.hpp"
 #include "fg/hw_driver/serial_port.hpp"
 #include "fglcm/hand_command_t.hpp"
 #include "fglcm/hand_status_t.hpp"
@@ -43,6 +44,7 @@ struct Flags {
   std::string stale_policy;
   std::string lcm_url;
   double stats_period_s = 10.0;
+  int rt_priority = 0;
 };
 
 std::vector<int> parse_ids(const std::string& text) {
@@ -105,6 +107,7 @@ int do_main(int argc, char** argv) {
       ->check(CLI::IsMember({"hold", "torque_off"}));
   app.add_option("--lcm-url", f.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else udpm ttl=0)");
   app.add_option("--stats-period", f.stats_period_s, "period of the statistics log line, s (0 = never)");
+  app.add_option("--rt-priority", f.rt_priority, "SCHED_FIFO priority of the bus loop, 1..99 (0 = normal scheduling)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -136,6 +139,14 @@ int do_main(int argc, char** argv) {
   }
 
   fg::install_shutdown_handlers();
+  if (f.rt_priority > 0) {
+    std::string why;
+    if (fg::hw_driver::set_realtime_priority(f.rt_priority, &why)) {
+      FG_LOG_INFO("bus loop runs at SCHED_FIFO priority %d", f.rt_priority);
+    } else {
+      FG_LOG_WARN("%s; running with normal scheduling", why.c_str());
+    }
+  }
   std::unique_ptr<fg::Bus> bus;
   try {
     bus = std::make_unique<fg::Bus>(f.lcm_url);

@@ -185,6 +185,9 @@ void HandDriver::configure_servo(std::size_t m, bool startup) {
 }
 
 void HandDriver::start(Clock::time_point now) {
+  std::vector<std::uint8_t> known;
+  for (const auto& mc : cfg_.motors) known.push_back(mc.id);
+  bus_.set_known_ids(known);
   bus_.set_return_delay(kFactoryReturnDelayS);
   const double margin = bus_.margin();
   bus_.set_margin(std::max(margin, kStartupMarginS));

@@ -130,13 +130,29 @@ std::vector<Reply> HandBus::exchange(const dxl::Packet& instr, const std::vector
                                                 std::to_string(p.instruction) + ")");
         continue;
       }
+      bool asked = false;
       std::size_t k = ids.size();
       for (std::size_t i = 0; i < ids.size(); ++i) {
-        if (ids[i] == st.id && !done[i]) k = i;
+        if (ids[i] != st.id) continue;
+        asked = true;
+        if (!done[i]) k = i;
       }
-      if (k == ids.size()) {
+      const bool known = std::find(known_ids_.begin(), known_ids_.end(), st.id) != known_ids_.end();
+      if (!asked && known) {
+        record(FaultKind::kNoise, st.id, std::string(what) + ": late reply (not asked in this transaction)");
+        continue;
+      }
+      if (!asked) {
         ++wrong_id_unattributed;
         record(FaultKind::kWrongId, st.id, std::string(what) + ": unexpected reply from ID " + std::to_string(st.id));
+        continue;
+      }
+      const bool length_ok = reply_data_len < 0 || st.data.size() == static_cast<std::size_t>(reply_data_len);
+      if (k == ids.size() || (st.error_number == 0 && !length_ok)) {
+        // A servo we asked, but a second reply or one of another length: a late reply to an earlier
+        // transaction. Not this transaction's answer; keep waiting for that.
+        record(FaultKind::kNoise, st.id, std::string(what) + ": late or duplicate reply (" + std::to_string(st.data.size()) +
+                                             " data bytes)");
         continue;
       }
       done[k] = true;
@@ -146,11 +162,6 @@ std::vector<Reply> HandBus::exchange(const dxl::Packet& instr, const std::vector
       if (st.alert) record(FaultKind::kAlert, st.id, std::string(what) + ": hardware alert bit");
       if (st.error_number != 0) {
         record(FaultKind::kStatusError, st.id, std::string(what) + ": " + dxl::status_error_name(st.error_number));
-        continue;
-      }
-      if (reply_data_len >= 0 && st.data.size() != static_cast<std::size_t>(reply_data_len)) {
-        record(FaultKind::kMalformed, st.id, std::string(what) + ": " + std::to_string(st.data.size()) +
-                                                 " data bytes, expected " + std::to_string(reply_data_len));
         continue;
       }
       r.ok = true;

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -211,6 +213,13 @@ void VirtualServoBus::step_plant(double now) {
 }
 
 void VirtualServoBus::run() {
+  if (options_.rt_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = options_.rt_priority;
+    const bool ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.rt_priority_set = ok;
+  }
   std::array<std::uint8_t, 512> buf{};
   while (running_) {
     double wait_s = options_.step_period_s;

@@ -86,6 +86,9 @@ class HandBus {
   const FaultCounters& counters() const { return counters_; }
   // Bytes written and read since the last call (for bus time per cycle).
   std::size_t take_wire_bytes();
+  // The IDs on this bus: a reply from one of them that was not asked is a late reply (noise), from any
+  // other ID it is a wrong-ID fault. Empty: every unasked ID is a wrong ID.
+  void set_known_ids(std::vector<std::uint8_t> ids) { known_ids_ = std::move(ids); }
   void set_return_delay(double s) { return_delay_s_ = s; }
   void set_margin(double s) { margin_s_ = s; }
   double margin() const { return margin_s_; }
@@ -106,6 +109,7 @@ class HandBus {
   std::vector<FaultEvent> events_;
   std::size_t wire_bytes_ = 0;
   bool quiet_timeouts_ = false;
+  std::vector<std::uint8_t> known_ids_;
 };
 
 // Bytes on the wire of the standard transactions, for the bus-time budget (pure arithmetic on the

@@ -30,6 +30,7 @@ struct VirtualBusOptions {
   double step_period_s = 0.001;                // plant stepping period, s
   double reboot_time_s = 0.05;                 // servo unreachable after a Reboot, s
   std::uint64_t seed = 1;                      // for garbage bytes
+  int rt_priority = 0;                         // SCHED_FIFO priority of the bus thread, 0 = normal scheduling
 };
 
 enum class BusFault {
@@ -50,6 +51,7 @@ struct VirtualBusStats {
   std::uint64_t bytes_out = 0;
   std::uint64_t output_dropped = 0;   // bytes the pty would not take
   dxl::ParserStats parser;            // of the instruction stream (CRC errors from the driver side)
+  bool rt_priority_set = false;       // the requested SCHED_FIFO priority took effect
 };
 
 class VirtualServoBus {
