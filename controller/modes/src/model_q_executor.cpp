@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 
@@ -29,11 +31,26 @@ const char* to_string(GraspState g) {
 }
 
 ModelQExecutor::ModelQExecutor(const ObjectModel& object, const GaitConfig& config)
-    : object_(object), cfg_(config), axle_z_(config.axle_z) {
+    : object_(object), cfg_(config), axle_z_(config.axle_z), axle_light_z_(config.axle_z_light) {
+  pinch_drag_[0] = cfg_.pinch_drag;
+  pinch_drag_[1] = cfg_.pinch_drag_light;
   for (int i = 0; i < kNumMotors; ++i) cmd_.torque_enable[i] = true;
   set_pair(cfg_.pair_open, cfg_.pair_current, cfg_.pair_speed);
   set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, cfg_.finger_open_speed);
   set_palm(0.0);
+}
+
+static std::string fmt(const char* f, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(buf, sizeof(buf), f, ap);
+  va_end(ap);
+  return buf;
+}
+
+void ModelQExecutor::trace(const std::string& what) const {
+  if (trace_) trace_(fmt("%.3f ", 1e-6 * static_cast<double>(now_)) + what);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -44,7 +61,7 @@ bool ModelQExecutor::accept_pose(const PoseEstimate& pose) {
   const Eigen::Vector4d qc = pose.orientation.coeffs();
   const double qn = qc.norm();
   if (!finite3(pose.position) || !qc.allFinite() || std::abs(qn - 1.0) > 0.01 ||
-      pose.position.norm() > 0.5 || pose.capture_utime <= 0 || !std::isfinite(pose.quality)) {
+      pose.position.norm() > 1.0 || pose.capture_utime <= 0 || !std::isfinite(pose.quality)) {
     ++rejects_.bad_pose;
     return false;
   }
@@ -138,6 +155,7 @@ void ModelQExecutor::start(Job job, int64_t utime, const PoseEstimate& pose, con
   phases_.clear();
   phase_entered_ = false;
   stage_ = 0;
+  measured_ = false;
   cycles_ = 0;
   progress_ = 0.0;
   if (have_pose()) {
@@ -167,7 +185,7 @@ StepResult ModelQExecutor::step(int64_t utime, const PoseEstimate& pose, const M
       }
     }
     if (busy_ && 1e-6 * static_cast<double>(now_ - last_valid_pose_) > cfg_.pose_timeout_s) {
-      fail("no valid pose estimate for more than " + std::to_string(cfg_.pose_timeout_s) + " s");
+      fail("no valid pose estimate for more than " + std::to_string(cfg_.pose_timeout_s) + " s (object lost?)");
     }
     if (busy_ && have_pose() && grasp_ != GraspState::kOpen && job_ != Job::kGrasp &&
         history_.latest().com.z() < axle_z_ - cfg_.drop_depth) {
@@ -178,6 +196,19 @@ StepResult ModelQExecutor::step(int64_t utime, const PoseEstimate& pose, const M
   while (busy_ && guard++ < 16) {
     if (phases_.empty()) {
       if (!plan_next()) {
+        if (!measured_) {
+          // Every job ends with fresh estimates of the result (the tracker lags the motion).
+          measured_ = true;
+          Phase m;
+          m.name = "measure";
+          m.max_s = 1.0;
+          m.enter = [this] { measure_from_ = now_; };
+          m.tick = [this] {
+            return history_.count_since(measure_from_) >= static_cast<std::size_t>(cfg_.pose_window);
+          };
+          phases_.push_back(std::move(m));
+          continue;
+        }
         busy_ = false;
         job_ = Job::kNone;
         phase_name_ = "done";
@@ -197,11 +228,16 @@ StepResult ModelQExecutor::step(int64_t utime, const PoseEstimate& pose, const M
     const bool done = ph.tick ? ph.tick() : true;
     if (!busy_) break;
     if (done && elapsed >= ph.min_s) {
+      if (trace_) trace(fmt("end %s after %.2f s", ph.name.c_str(), elapsed));
       phases_.pop_front();
       phase_entered_ = false;
       continue;
     }
     if (elapsed >= ph.max_s) {
+      if (trace_) {
+        trace(fmt("TIMEOUT %s after %.2f s (last servo error y %.2f z %.2f mm)", ph.name.c_str(), elapsed,
+                  1e3 * servo_err_.x(), 1e3 * servo_err_.y()));
+      }
       if (ph.timeout_fails) {
         fail(ph.name + ": timed out after " + std::to_string(ph.max_s) + " s");
         break;
@@ -266,6 +302,11 @@ void ModelQExecutor::checkpoint() {
     case Job::kRoll: progress_ += twist_angle(q * checkpoint_q_.inverse(), Eigen::Vector3d::UnitX()); break;
     default: break;
   }
+  if (trace_) {
+    trace(fmt("checkpoint: yaw %.1f (was %.1f), roll %.1f (was %.1f) deg", twist_angle(q, Eigen::Vector3d::UnitZ()) * 180 / M_PI,
+              twist_angle(checkpoint_q_, Eigen::Vector3d::UnitZ()) * 180 / M_PI, twist_angle(q, Eigen::Vector3d::UnitX()) * 180 / M_PI,
+              twist_angle(checkpoint_q_, Eigen::Vector3d::UnitX()) * 180 / M_PI));
+  }
   checkpoint_q_ = q;
 }
 
@@ -274,7 +315,7 @@ Eigen::Vector2d ModelQExecutor::settle_target() const {
   // centre of mass hangs under it when its horizontal offset across that direction is zero.
   const double x = have_pose() ? com().x() : 0.0;
   const double p = std::clamp(palm(), -cfg_.palm_limit - 0.1, cfg_.palm_limit + 0.1);
-  return {x * std::tan(p), axle_z_ - cfg_.settle_drop};
+  return {x * std::tan(p), axle_z_ - cfg_.settle_drop - pinch_drag_[0]};
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -304,7 +345,9 @@ void ModelQExecutor::set_palm(double goal) {
 // ---------------------------------------------------------------------------------------------------
 // Primitive phases
 
-void ModelQExecutor::plan_close_fingers() {
+void ModelQExecutor::plan_close_fingers(double squeeze) {
+  plan_grasp_ = (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kBoth) ? GraspState::kBoth
+                                                                                       : GraspState::kFingers;
   Phase ph;
   ph.name = "3-4 close";
   ph.max_s = 2.5;
@@ -314,7 +357,7 @@ void ModelQExecutor::plan_close_fingers() {
     contact_time_ = -1;
     set_fingers(cfg_.finger_max + 0.1, cfg_.finger_max + 0.1, cfg_.finger_current, cfg_.finger_approach_speed);
   };
-  ph.tick = [this] {
+  ph.tick = [this, squeeze] {
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
     for (int i = 0; i < 2; ++i) {
       const int m = kF3 + i;
@@ -322,7 +365,7 @@ void ModelQExecutor::plan_close_fingers() {
       if (elapsed > 0.06 && motors_.current[m] > cfg_.finger_contact_current) {
         contact_[i] = true;
         contact_pos_[i] = motors_.position[m];
-        cmd_.goal_position[m] = motors_.position[m] + cfg_.finger_squeeze;
+        cmd_.goal_position[m] = motors_.position[m] + squeeze;
         if (contact_[0] && contact_[1]) contact_time_ = now_;
       } else if (motors_.position[m] > cfg_.finger_max - 0.05) {
         fail(std::string("finger ") + (i == 0 ? "3" : "4") + " closed on nothing");
@@ -341,6 +384,7 @@ void ModelQExecutor::plan_close_fingers() {
 }
 
 void ModelQExecutor::plan_open_pair() {
+  plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
   Phase ph;
   ph.name = "1-2 open";
   ph.min_s = cfg_.pair_open_s;
@@ -359,11 +403,26 @@ void ModelQExecutor::plan_close_pair(double current) {
   ph.name = current < cfg_.pair_current ? "1-2 pinch light" : "1-2 pinch";
   ph.min_s = 0.25;
   ph.max_s = 1.5;
-  ph.enter = [this, current] { set_pair(cfg_.pair_close_goal, current, cfg_.pair_speed); };
-  ph.tick = [this, current] {
+  const bool from_fingers = plan_grasp_ == GraspState::kFingers;
+  plan_grasp_ = plan_grasp_ == GraspState::kFingers ? GraspState::kBoth
+                : plan_grasp_ == GraspState::kOpen  ? GraspState::kPair
+                                                    : plan_grasp_;
+  ph.enter = [this, current] {
+    set_pair(cfg_.pair_close_goal, current, cfg_.pair_speed);
+    pinch_z0_ = com().z();
+  };
+  ph.tick = [this, current, from_fingers] {
     const bool still = std::abs(motors_.velocity[kPair]) < 0.05;
     const bool loaded = motors_.current[kPair] > 0.5 * current;
-    if (still && loaded) {
+    const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
+    if (still && loaded && elapsed >= 0.25) {
+      if (from_fingers && have_pose()) {
+        // The pinch drags the object up as the distal links curl: learn by how much.
+        const int k = current < cfg_.pair_current ? 1 : 0;
+        const double lift = std::clamp(com().z() - pinch_z0_, -0.002, 0.008);
+        pinch_drag_[k] += cfg_.pinch_drag_learn_rate * (lift - pinch_drag_[k]);
+        if (trace_) trace(fmt("pinch lift %.2f mm -> drag[%d] %.2f mm", 1e3 * lift, k, 1e3 * pinch_drag_[k]));
+      }
       grasp_ = grasp_ == GraspState::kFingers ? GraspState::kBoth
                : grasp_ == GraspState::kOpen  ? GraspState::kPair
                                               : grasp_;
@@ -375,6 +434,7 @@ void ModelQExecutor::plan_close_pair(double current) {
 }
 
 void ModelQExecutor::plan_open_fingers(double speed) {
+  plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
   Phase ph;
   ph.name = speed < cfg_.finger_open_speed ? "3-4 release slowly" : "3-4 open";
   ph.max_s = 4.0;
@@ -384,6 +444,37 @@ void ModelQExecutor::plan_open_fingers(double speed) {
   ph.tick = [this] {
     const bool open = motors_.position[kF3] < cfg_.finger_open + 0.06 &&
                       motors_.position[kF4] < cfg_.finger_open + 0.06;
+    if (open) grasp_ = grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
+    return open;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_release_fingers() {
+  plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
+  auto free_since = std::make_shared<int64_t>(-1);
+  Phase ph;
+  ph.name = "3-4 release";
+  ph.max_s = 4.0;
+  ph.enter = [this, free_since] {
+    *free_since = -1;
+    servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
+    servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
+    set_pair(cfg_.pair_close_goal, cfg_.pair_release_current, cfg_.pair_speed);
+  };
+  ph.tick = [this, free_since] {
+    const bool free = motors_.current[kF3] < cfg_.finger_free_current && motors_.current[kF4] < cfg_.finger_free_current;
+    if (*free_since < 0) {
+      servo_s_ -= cfg_.finger_release_speed * dt_;
+      set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
+      if (free && servo_s_ < fingers_contact_mean_) {
+        *free_since = now_;
+        set_pair(cfg_.pair_close_goal, cfg_.pair_swing_current, cfg_.pair_speed);
+        set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, cfg_.finger_open_speed);
+      }
+      return false;
+    }
+    const bool open = motors_.position[kF3] < cfg_.finger_open + 0.06 && motors_.position[kF4] < cfg_.finger_open + 0.06;
     if (open) grasp_ = grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
     return open;
   };
@@ -427,7 +518,10 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
     servo_s_ = std::min(servo_s_, cfg_.finger_max);
     servo_d_ = std::clamp(servo_d_, -0.35, 0.35);
     set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
-    if (std::hypot(ey, ez) < tol) {
+    // Convergence is judged on a longer mean than the control uses (the estimates are noisy).
+    const Eigen::Vector3d cm = history_.mean_com(static_cast<std::size_t>(cfg_.servo_check_window));
+    servo_err_ = Eigen::Vector2d(t.x() - cm.y(), t.y() - cm.z());
+    if (servo_err_.norm() < tol) {
       if (servo_ok_since_ < 0) servo_ok_since_ = now_;
       return 1e-6 * static_cast<double>(now_ - servo_ok_since_) >= cfg_.servo_hold_s;
     }
@@ -443,7 +537,9 @@ void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, doubl
   ph.min_s = min_s;
   ph.max_s = max_s;
   ph.tick = [this] {
-    return history_.angular_speed(150000) < cfg_.rest_angular_speed &&
+    // Judged on frames captured since the phase began (the estimates arrive with latency).
+    return history_.count_since(phase_start_) >= static_cast<std::size_t>(cfg_.pose_window) &&
+           history_.angular_speed(150000) < cfg_.rest_angular_speed &&
            history_.linear_speed(150000) < cfg_.rest_linear_speed;
   };
   phases_.push_back(std::move(ph));
@@ -453,12 +549,8 @@ void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, doubl
 // Composite steps
 
 void ModelQExecutor::plan_settle() {
-  GraspState g = grasp_;
-  if (g == GraspState::kPair || g == GraspState::kOpen) {
-    plan_close_fingers();
-    g = g == GraspState::kPair ? GraspState::kBoth : GraspState::kFingers;
-  }
-  if (g == GraspState::kBoth) plan_open_pair();
+  if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
+  if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
   plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol);
   plan_close_pair(cfg_.pair_current);
   plan_open_fingers(cfg_.finger_open_speed);
@@ -475,7 +567,7 @@ void ModelQExecutor::plan_settle() {
 void ModelQExecutor::plan_yaw_regrasp() {
   // Hand-over to 3-4 at the palm limit; the object slips square on 3-4's pads; the palm comes back to
   // the object's measured yaw residual; 1-2 re-pinch squarely under the object's centre of mass.
-  plan_close_fingers();
+  plan_close_fingers(cfg_.finger_regrasp_squeeze);
   plan_open_pair();
   plan_wait_rest("yaw: slip to square", 0.15, 1.0);
   plan_palm([this] { return yaw_residual(); }, "yaw: palm back");
@@ -496,19 +588,16 @@ void ModelQExecutor::plan_yaw_regrasp() {
 void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   cycle_target_ = cycle_target;
   cycle_q0_ = orientation();
-  GraspState g = grasp_;
-  if (g == GraspState::kPair || g == GraspState::kOpen) {
-    plan_close_fingers();
-    g = g == GraspState::kPair ? GraspState::kBoth : GraspState::kFingers;
-  }
-  if (g == GraspState::kBoth) plan_open_pair();
+  if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
+  if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
   if (std::abs(palm()) > cfg_.palm_tol) plan_palm([] { return 0.0; }, "roll: palm to zero");
   auto aim = [this] {
     const double done = twist_angle(orientation() * cycle_q0_.inverse(), Eigen::Vector3d::UnitX());
     double a = std::clamp(cycle_target_ - done, -1.9, 1.9);
     if (std::abs(a) > 1e-3) a += std::copysign(cfg_.roll_bias, a);
     // Centre of mass at angle a (about +x) before straight below the axle: it falls through a.
-    return Eigen::Vector2d(-cfg_.swing_radius * std::sin(a), axle_z_ - cfg_.swing_radius * std::cos(a));
+    return Eigen::Vector2d(-cfg_.swing_radius * std::sin(a),
+                           axle_light_z_ - cfg_.swing_radius * std::cos(a) - pinch_drag_[1]);
   };
   plan_servo(aim, "roll: place off the axle", cfg_.servo_tol);
   plan_close_pair(cfg_.pair_swing_current);
@@ -520,14 +609,14 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     return true;
   };
   phases_.push_back(std::move(mark));
-  plan_open_fingers(cfg_.finger_release_speed);
+  plan_release_fingers();
   plan_wait_rest("roll: swing", 0.3, cfg_.swing_timeout_s);
-  plan_close_pair(cfg_.pair_current);
-  Phase done;
-  done.name = "roll: swung";
-  done.tick = [this] {
+  Phase swung;
+  swung.name = "roll: swung";
+  swung.tick = [this] {
     ++swings_;
     settled_ = false;
+    repinch_z0_ = com().z();
     // The swing is a rotation about the pinch axle: its fixed point in the y-z plane is the axle.
     const double d = twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX());
     if (std::abs(d) > 0.35) {
@@ -537,27 +626,49 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
       const Eigen::Vector2d p0(swing_com0_.y(), swing_com0_.z()), p1(c1.y(), c1.z());
       const Eigen::Vector2d c = (Eigen::Matrix2d::Identity() - R).inverse() * (p1 - R * p0);
       if (c.allFinite() && std::abs(c.x()) < 0.006) {
-        const double est = std::clamp(c.y(), cfg_.axle_z - cfg_.axle_learn_bound, cfg_.axle_z + cfg_.axle_learn_bound);
-        axle_z_ += cfg_.axle_learn_rate * (est - axle_z_);
+        const double est = std::clamp(c.y(), cfg_.axle_z_light - cfg_.axle_learn_bound,
+                                      cfg_.axle_z_light + cfg_.axle_learn_bound);
+        axle_light_z_ += cfg_.axle_learn_rate * (est - axle_light_z_);
+        if (trace_) {
+          trace(fmt("swing %.1f deg, light axle at y %.2f z %.2f mm -> %.2f", d * 180 / M_PI, 1e3 * c.x(),
+                    1e3 * c.y(), 1e3 * axle_light_z_));
+        }
       }
     }
     return true;
   };
-  phases_.push_back(std::move(done));
+  phases_.push_back(std::move(swung));
+  plan_close_pair(cfg_.pair_current);
+  plan_wait_rest("roll: re-pinch", 0.1, 0.6);
+  Phase lift;
+  lift.name = "roll: re-pinched";
+  lift.tick = [this] {
+    // A full pinch raises the pads (and the hanging object) by as much as the full axle sits above the
+    // light one.
+    const double l = std::clamp(com().z() - repinch_z0_, 0.0, 0.008);
+    const double est = std::clamp(axle_light_z_ + l, cfg_.axle_z - cfg_.axle_learn_bound, cfg_.axle_z + cfg_.axle_learn_bound);
+    axle_z_ += cfg_.axle_learn_rate * (est - axle_z_);
+    if (trace_) trace(fmt("re-pinch lift %.2f mm -> full axle %.2f mm", 1e3 * l, 1e3 * axle_z_));
+    return true;
+  };
+  phases_.push_back(std::move(lift));
 }
 
 // ---------------------------------------------------------------------------------------------------
 // Job planning
 
 bool ModelQExecutor::plan_next() {
+  plan_grasp_ = grasp_;
   switch (job_) {
     case Job::kNone:
       return false;
     case Job::kGrasp:
       if (stage_ == 0) {
         stage_ = 1;
-        plan_close_fingers();
-        plan_close_pair(cfg_.pair_current);
+        // 3-4 first: a first pinch by 1-2 of an object off their axle would swing it before any
+        // feedback runs. The object hangs in 3-4 while its support goes away; the settle step then
+        // puts it under the pinch axle and hands it to 1-2.
+        plan_close_fingers(cfg_.finger_squeeze);
         Phase wait;
         wait.name = "grasp: wait for the support to go";
         wait.min_s = 1.8;
@@ -596,6 +707,7 @@ bool ModelQExecutor::plan_next() {
         return false;  // regrasp budget spent: report what was reached
       }
       const double p = palm();
+      if (trace_) trace(fmt("yaw stage %d: progress %.1f deg, rest %.1f deg, palm %.1f deg", stage_, progress_ * 180 / M_PI, rem * 180 / M_PI, p * 180 / M_PI));
       if (std::abs(p + rem) <= cfg_.palm_limit) {
         stage_ = 99;
         plan_palm([p, rem] { return p + rem; }, "yaw: palm stroke");
@@ -613,6 +725,7 @@ bool ModelQExecutor::plan_next() {
       if (cycles_ >= max_cycles_) return false;
       if (cycles_ > 0 && std::abs(rem) < 0.035) return false;
       const double target = rem / static_cast<double>(max_cycles_ - cycles_);
+      if (trace_) trace(fmt("roll cycle %d/%d: progress %.1f deg, swing target %.1f deg", cycles_ + 1, max_cycles_, progress_ * 180 / M_PI, target * 180 / M_PI));
       ++cycles_;
       plan_roll_cycle(target);
       return true;
@@ -621,12 +734,8 @@ bool ModelQExecutor::plan_next() {
     case Job::kTransZ: {
       if (stage_ == 1) return false;
       stage_ = 1;
-      GraspState g = grasp_;
-      if (g == GraspState::kPair || g == GraspState::kOpen) {
-        plan_close_fingers();
-        g = g == GraspState::kPair ? GraspState::kBoth : GraspState::kFingers;
-      }
-      if (g == GraspState::kBoth) plan_open_pair();
+      if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
+      if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
       const bool y = job_ == Job::kTransY;
       const Eigen::Vector2d t(start_com_.y() + (y ? action_.magnitude : 0.0),
                               start_com_.z() + (y ? 0.0 : action_.magnitude));

@@ -42,6 +42,12 @@ const PoseSample* PoseHistory::sample_before(int64_t utime) const {
   return nullptr;
 }
 
+std::size_t PoseHistory::count_since(int64_t utime) const {
+  std::size_t n = 0;
+  for (auto it = samples_.rbegin(); it != samples_.rend() && it->utime >= utime; ++it) ++n;
+  return n;
+}
+
 double PoseHistory::angular_speed(int64_t span_us) const {
   if (samples_.size() < 2 || span_us <= 0) return 0.0;
   const PoseSample& a = samples_.back();

@@ -81,8 +81,8 @@ ObjectModel SimRig::object_model() const {
 fg::sim::Pose SimRig::canonical_start() const {
   const ObjectModel om = object_model();
   fg::sim::Pose p;
-  // Centre of mass where the pinch will hold it (about the rotary pair's pinch height).
-  p.position = {-om.com_in_object.x(), -om.com_in_object.y(), -0.125 - om.com_in_object.z()};
+  // Centre of mass a little below the rotary pair's pinch height: closing 3-4 lifts the object a few mm.
+  p.position = {-om.com_in_object.x(), -om.com_in_object.y(), -0.135 - om.com_in_object.z()};
   p.orientation = {1.0, 0.0, 0.0, 0.0};
   return p;
 }

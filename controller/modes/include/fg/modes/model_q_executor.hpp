@@ -48,6 +48,7 @@ struct GaitConfig {
   double pair_close_goal = 1.20;     // beyond any contact: the current limit sets the pinch force
   double pair_current = 0.78;        // full pinch (about 100 N of differential tension)
   double pair_swing_current = 0.25;  // light pinch while the object swings on the axle
+  double pair_release_current = 0.40;  // pinch while 3-4 let go (lowered to the swing current after)
   double pair_speed = 3.0;
   double pair_open_s = 0.35;         // time for the opened fingers to clear the object
   // Fingers 3-4 (motors 1, 2), rad of spool / A / rad/s.
@@ -55,10 +56,12 @@ struct GaitConfig {
   double finger_approach_speed = 1.5;
   double finger_contact_current = 0.20;  // present current above this = touching the object
   double finger_squeeze = 0.08;          // goal beyond the contact position
+  double finger_regrasp_squeeze = 0.20;  // firmer take for the yaw hand-over (the object slips square)
   double finger_current = 0.90;          // current cap while 3-4 hold and place the object
   double finger_max = 1.4;               // no contact before this = nothing to grip
   double finger_open_speed = 2.5;
-  double finger_release_speed = 0.45;    // slow release that lets the object swing onto the axle
+  double finger_release_speed = 0.45;    // rad/s of the tendon sum in the coordinated release
+  double finger_free_current = 0.04;     // A: below this a finger no longer presses on the object
   // Palm rotary joint (motor 3), rad.
   double palm_limit = 0.925;             // 53 deg, inside the 55 deg hard stops
   double palm_speed = 2.0;
@@ -67,15 +70,21 @@ struct GaitConfig {
   double servo_gain_z = 60.0;            // rad of s per (m of z error * s)
   double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
   double servo_rate = 0.8;               // rad/s cap on s and d rates
-  double servo_tol = 0.0006;             // m
+  double servo_tol = 0.0006;             // m, on the mean of servo_check_window frames
+  int servo_check_window = 8;
   double servo_hold_s = 0.12;
   double servo_timeout_s = 2.5;
-  double servo_min_below_contact = 0.12;  // s never goes below contact - this (grip kept)
+  double servo_min_below_contact = 0.04;  // s never goes below contact - this (grip kept)
   // Geometry (hand frame), m.
-  double axle_z = -0.1234;               // default pinch-axle height for a 50 mm wide object
+  // The pads sit lower under a light pinch (the distal links curl less): one axle height per pinch.
+  double axle_z = -0.1234;               // default axle height, full pinch, 50 mm wide object
+  double axle_z_light = -0.1258;         // default axle height, light (swing) pinch
   double axle_learn_rate = 0.5;          // weight of a swing's axle estimate
   double axle_learn_bound = 0.005;       // learned axle stays within this of the default
   double settle_drop = 0.004;            // centre of mass below the axle when settled
+  double pinch_drag = 0.0027;            // initial estimate of how far a full 1-2 pinch lifts the object
+  double pinch_drag_light = 0.0005;      // the same for a light pinch
+  double pinch_drag_learn_rate = 0.5;    // weight of each pinch's measured lift
   double swing_radius = 0.009;           // centre of mass off the axle before a swing
   // Roll.
   double roll_max_step = 1.66;           // rad (95 deg) per swing
@@ -118,7 +127,9 @@ class ModelQExecutor : public ModeExecutor {
   bool busy() const { return busy_; }
   GraspState grasp_state() const { return grasp_; }
   bool settled() const { return settled_; }
-  double axle_z() const { return axle_z_; }   // current pinch-axle height estimate, m
+  // Current pinch-axle height estimates (full / light pinch), m.
+  double axle_z(bool light = false) const { return light ? axle_light_z_ : axle_z_; }
+  double pinch_drag(bool light) const { return pinch_drag_[light ? 1 : 0]; }
   int64_t swings() const { return swings_; }
   const InputRejects& rejects() const { return rejects_; }
   const GaitConfig& config() const { return cfg_; }
@@ -126,6 +137,8 @@ class ModelQExecutor : public ModeExecutor {
   // Starts a settle step on its own (the object ends settled under the pinch axle).
   void begin_settle(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors);
   const std::string& phase() const { return phase_name_; }
+  // Optional trace of decisions and phase ends (for tools; never needed for control).
+  void set_trace(std::function<void(const std::string&)> trace) { trace_ = std::move(trace); }
 
  private:
   struct Phase {
@@ -148,10 +161,13 @@ class ModelQExecutor : public ModeExecutor {
   // Planning of the next phases of the running job; false when the job is complete.
   bool plan_next();
   void plan_settle();
-  void plan_close_fingers();
+  void plan_close_fingers(double squeeze);
   void plan_open_pair();
   void plan_close_pair(double current);
   void plan_open_fingers(double speed);
+  // Coordinated release onto the 1-2 pinch: the 3-4 tendon sum falls, their difference is kept (the
+  // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
+  void plan_release_fingers();
   void plan_palm(std::function<double()> target, const std::string& name);
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol);
   void plan_wait_rest(const std::string& name, double min_s, double max_s);
@@ -189,6 +205,8 @@ class ModelQExecutor : public ModeExecutor {
   std::string failure_;
   Action action_{};
   int stage_ = 0;
+  bool measured_ = false;
+  int64_t measure_from_ = 0;
   double progress_ = 0.0;           // measured rotation (about the job's axis) or translation so far
   Eigen::Quaterniond checkpoint_q_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d start_com_ = Eigen::Vector3d::Zero();
@@ -207,6 +225,7 @@ class ModelQExecutor : public ModeExecutor {
   int64_t contact_time_ = 0;
   double servo_s_ = 0.0, servo_d_ = 0.0;
   int64_t servo_ok_since_ = -1;
+  Eigen::Vector2d servo_err_ = Eigen::Vector2d::Zero();
   double fingers_contact_mean_ = 0.0;
   // Swing bookkeeping (for the axle estimate).
   Eigen::Vector3d swing_com0_ = Eigen::Vector3d::Zero();
@@ -216,11 +235,18 @@ class ModelQExecutor : public ModeExecutor {
 
   // Hand state.
   GraspState grasp_ = GraspState::kOpen;
+  GraspState plan_grasp_ = GraspState::kOpen;  // grasp state after the phases planned so far
   bool settled_ = false;
   double axle_z_ = 0.0;
+  double axle_light_z_ = 0.0;
+  double repinch_z0_ = 0.0;
+  double pinch_drag_[2] = {0.0, 0.0};  // learned lift of a full [0] / light [1] pinch from 3-4's hold, m
+  double pinch_z0_ = 0.0;
   int64_t regrasps_ = 0;
   int64_t swings_ = 0;
   InputRejects rejects_;
+  std::function<void(const std::string&)> trace_;
+  void trace(const std::string& what) const;
 };
 
 }  // namespace fg::modes

@@ -36,6 +36,8 @@ class PoseHistory {
   double angular_speed(int64_t span_us) const;
   double linear_speed(int64_t span_us) const;
   int64_t newest_utime() const { return samples_.empty() ? 0 : samples_.back().utime; }
+  // Number of samples captured at or after `utime`.
+  std::size_t count_since(int64_t utime) const;
 
  private:
   const PoseSample* sample_before(int64_t utime) const;
