@@ -68,3 +68,15 @@ target_link_libraries(fg_sim_render PUBLIC mujoco::mujoco PRIVATE OpenGL::EGL)
 add_executable(sim_render apps/sim_render_main.cpp)
 target_link_libraries(sim_render PRIVATE fg_sim fg_sim_render CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 add_dependencies(sim_render fg_assets)
+
+# --- the process ----------------------------------------------------------------------------------------
+add_library(fg_sim_node src/driver_node.cpp)
+target_link_libraries(fg_sim_node PUBLIC fg_sim fg::common)
+
+add_executable(sim_driver apps/sim_driver_main.cpp)
+target_link_libraries(sim_driver PRIVATE fg_sim_node CLI11::CLI11)
+add_dependencies(sim_driver fg_assets)
+
+add_executable(sim_bench apps/sim_bench_main.cpp)
+target_link_libraries(sim_bench PRIVATE fg_sim CLI11::CLI11)
+add_dependencies(sim_bench fg_assets)

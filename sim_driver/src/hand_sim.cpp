@@ -240,6 +240,17 @@ void HandSim::step_for(double seconds) {
   step(std::max(0, n));
 }
 
+void HandSim::advance_to(double t) {
+  const double dt = m_->opt.timestep;
+  while (d_->time + dt <= t + 1e-9) step(1);
+  const double rest = t - d_->time;
+  if (rest > 1e-7) {
+    m_->opt.timestep = rest;
+    step(1);
+    m_->opt.timestep = dt;
+  }
+}
+
 void HandSim::check_divergence() {
   // MuJoCo resets mjData itself when accelerations blow up (and bumps these counters); the simulation
   // is then no longer the one that was running, so the driver latches the fault.

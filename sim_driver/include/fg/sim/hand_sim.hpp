@@ -98,6 +98,8 @@ class HandSim {
   void step(int n = 1);
   // Advances by at least `seconds` of simulated time.
   void step_for(double seconds);
+  // Advances to exactly simulated time `t` (s): whole steps, then one shorter step for the remainder.
+  void advance_to(double t);
 
   // Starts lowering the pedestal `delay_s` from now (simulated time). A second call is ignored.
   void schedule_pedestal_retraction(double delay_s);

@@ -1,0 +1,209 @@
+#include "fg/sim/driver_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "fg/common/channels.hpp"
+#include "fg/common/log.hpp"
+#include "fg/sim/mujoco_handlers.hpp"
+#include "fglcm/health_t.hpp"
+
+namespace fg::sim {
+
+namespace {
+using fglcm::hand_status_t;
+using fglcm::health_t;
+}  // namespace
+
+DriverNode::DriverNode(Bus& bus, HandSim& sim, const DriverOptions& options)
+    : bus_(bus),
+      sim_(sim),
+      options_(options),
+      filter_(options.limits),
+      watchdog_(options.watchdog),
+      commands_(bus, channels::kHandCommand),
+      perturb_sub_(bus, channels::kPerturbation),
+      health_(bus, health_t::PROC_SIM_DRIVER) {
+  commands_.set_callback([this](const fglcm::hand_command_t& m) { on_command(m); });
+  perturb_sub_.set_callback([this](const fglcm::perturbation_t& m) { on_perturbation(m); });
+  period_us_ = std::max<int64_t>(1000, static_cast<int64_t>(std::llround(1e6 / options.status_rate_hz)));
+  commanded_ = filter_.initial_goals();
+  sim_.set_goals(commanded_);
+  sim_utime_ = static_cast<int64_t>(std::llround(sim_.time() * 1e6));
+  next_status_utime_ = sim_utime_;
+  health_.ok();
+}
+
+void DriverNode::on_command(const fglcm::hand_command_t& m) {
+  RawHandCommand raw;
+  raw.utime = m.utime;
+  raw.seq = m.seq;
+  for (int i = 0; i < kNumMotors; ++i) {
+    raw.goal_position[i] = m.goal_position[i];
+    raw.torque_enable[i] = m.torque_enable[i];
+    raw.current_limit[i] = m.current_limit[i];
+    raw.profile_velocity[i] = m.profile_velocity[i];
+  }
+  HandGoals goals{};
+  std::string why;
+  const auto verdict = filter_.apply(raw, &goals, &why);
+  if (verdict == CommandFilter::Verdict::kRejected) {
+    if (filter_.rejected() <= 10 || filter_.rejected() % 1000 == 0) {
+      FG_LOG_WARN("HAND_COMMAND seq %lld rejected: %s", static_cast<long long>(m.seq), why.c_str());
+    }
+    return;
+  }
+  if (verdict == CommandFilter::Verdict::kClamped && (filter_.clamped() <= 10 || filter_.clamped() % 1000 == 0)) {
+    FG_LOG_WARN("HAND_COMMAND seq %lld: %s", static_cast<long long>(m.seq), why.c_str());
+  }
+  const bool first = filter_.accepted() == 1;
+  commanded_ = goals;
+  watchdog_.on_command(sim_.time());
+  torque_off_applied_ = false;
+  sim_.set_goals(commanded_);
+  if (first && options_.pedestal_retract_delay_s >= 0.0) {
+    sim_.schedule_pedestal_retraction(options_.pedestal_retract_delay_s);
+    FG_LOG_INFO("first command: lowering the stand in %.2f s", options_.pedestal_retract_delay_s);
+  }
+}
+
+void DriverNode::on_perturbation(const fglcm::perturbation_t& m) {
+  Perturbation p;
+  for (int i = 0; i < 3; ++i) {
+    p.force[i] = m.force[i];
+    p.torque[i] = m.torque[i];
+  }
+  p.duration = m.duration;
+  std::string why;
+  if (!sim_.perturb(p, &why)) {
+    ++perturbations_rejected_;
+    FG_LOG_WARN("PERTURBATION %lld rejected: %s", static_cast<long long>(m.id), why.c_str());
+    return;
+  }
+  ++perturbations_applied_;
+  FG_LOG_INFO("PERTURBATION %lld: force (%.2f %.2f %.2f) N torque (%.3f %.3f %.3f) N m for %.3f s",
+              static_cast<long long>(m.id), p.force[0], p.force[1], p.force[2], p.torque[0], p.torque[1],
+              p.torque[2], p.duration);
+}
+
+void DriverNode::apply_watchdog() {
+  const auto before = watchdog_.state();
+  const auto state = watchdog_.update(sim_.time());
+  if (state == CommandWatchdog::State::kTorqueOff && !torque_off_applied_) {
+    HandGoals off = commanded_;
+    for (auto& g : off) g.torque_enable = false;
+    sim_.set_goals(off);
+    torque_off_applied_ = true;
+  }
+  // kStaleHold: the servos keep the last goals (already set), like a Dynamixel that stops taking writes.
+  if (state != before && state != CommandWatchdog::State::kOk && state != CommandWatchdog::State::kStarting) {
+    FG_LOG_WARN("no HAND_COMMAND for %.3f s: %s", watchdog_.silence(sim_.time()), to_string(state));
+  }
+}
+
+void DriverNode::participant_dropped(const std::string& name) { dropped_participant_ = name; }
+
+int8_t DriverNode::driver_state() const {
+  if (sim_.diverged()) return hand_status_t::DRIVER_FAULT;
+  switch (watchdog_.state()) {
+    case CommandWatchdog::State::kStarting: return hand_status_t::DRIVER_STARTING;
+    case CommandWatchdog::State::kOk: return hand_status_t::DRIVER_OK;
+    case CommandWatchdog::State::kStaleHold: return hand_status_t::DRIVER_STALE_HOLD;
+    case CommandWatchdog::State::kTorqueOff: return hand_status_t::DRIVER_TORQUE_OFF;
+  }
+  return hand_status_t::DRIVER_FAULT;
+}
+
+void DriverNode::update_health() {
+  if (sim_.diverged()) {
+    health_.set(health_t::SEV_FAULT, kHealthDiverged, "MuJoCo diverged (state reset by MuJoCo): run invalid");
+  } else if (!dropped_participant_.empty()) {
+    health_.set(health_t::SEV_FAULT, kHealthParticipant, "lockstep participant dropped: " + dropped_participant_);
+  } else if (sim_.dropped()) {
+    health_.set(health_t::SEV_WARN, kHealthDropped, "object dropped");
+  } else if (watchdog_.state() == CommandWatchdog::State::kTorqueOff) {
+    health_.set(health_t::SEV_WARN, kHealthTorqueOff, "no command: torque off");
+  } else if (watchdog_.state() == CommandWatchdog::State::kStaleHold) {
+    health_.set(health_t::SEV_WARN, kHealthNoCommand, "no command: holding last goals");
+  } else if (rtf_ > 0.0 && rtf_ < 0.9) {
+    health_.set(health_t::SEV_WARN, kHealthSlow, "real-time factor below 0.9");
+  } else {
+    health_.ok();
+  }
+  health_.set_counts(commands_.accepted() + perturb_sub_.accepted(), commands_rejected() + perturbations_rejected(),
+                     0);
+}
+
+void DriverNode::tick(int64_t stack_utime) {
+  apply_watchdog();
+  if (sim_utime_ >= next_status_utime_) {
+    bus_.publish(channels::kHandStatus, make_status(stack_utime));
+    bus_.publish(channels::kSimTruth, make_truth());
+    ++status_seq_;
+    while (next_status_utime_ <= sim_utime_) next_status_utime_ += period_us_;
+  }
+  update_health();
+  health_.tick(stack_utime);
+}
+
+void DriverNode::advance_to(int64_t utime) {
+  if (utime <= sim_utime_) return;
+  sim_.advance_to(utime * 1e-6);
+  sim_utime_ = utime;
+}
+
+fglcm::hand_status_t DriverNode::make_status(int64_t stack_utime) const {
+  hand_status_t s{};
+  s.utime = stack_utime;
+  s.seq = status_seq_;
+  s.last_command_seq = filter_.accepted() > 0 ? filter_.last_seq() : -1;
+  const auto r = sim_.read_servos();
+  for (int i = 0; i < kNumMotors; ++i) {
+    s.present_position[i] = r[i].position;
+    s.present_velocity[i] = r[i].velocity;
+    s.present_current[i] = r[i].current;
+    s.hardware_error[i] = 0;
+    s.torque_enabled[i] = r[i].torque_enabled;
+  }
+  s.driver_state = driver_state();
+  s.commands_rejected = commands_rejected();
+  s.commands_clamped = commands_clamped();
+  s.bus_errors = sim_.divergences();
+  s.bus_rate_hz = 1e6 / static_cast<double>(period_us_);
+  return s;
+}
+
+fglcm::sim_truth_t DriverNode::make_truth() const {
+  fglcm::sim_truth_t t{};
+  t.utime = sim_utime_;
+  t.step = sim_.steps();
+  const std::string& name = sim_.object_name();
+  std::memset(t.object_name, 0, sizeof(t.object_name));
+  std::memcpy(t.object_name, name.data(), std::min(name.size(), sizeof(t.object_name) - 1));
+  const ObjectState o = sim_.object_state();
+  for (int i = 0; i < 3; ++i) {
+    t.object_position[i] = o.pose.position[i];
+    t.object_linvel[i] = o.linear_velocity[i];
+    t.object_angvel[i] = o.angular_velocity[i];
+  }
+  for (int i = 0; i < 4; ++i) t.object_orientation[i] = o.pose.orientation[i];
+  t.object_dropped = o.dropped;
+  const auto geoms = sim_.hand_geoms();
+  const int n = std::min<int>(static_cast<int>(geoms.size()), fglcm::sim_truth_t::MAX_GEOMS);
+  t.num_geoms = n;
+  for (int g = 0; g < n; ++g) {
+    t.geom_type[g] = static_cast<int8_t>(geoms[g].type);
+    for (int i = 0; i < 3; ++i) {
+      t.geom_size[g][i] = geoms[g].size[i];
+      t.geom_position[g][i] = geoms[g].pose.position[i];
+    }
+    for (int i = 0; i < 4; ++i) t.geom_orientation[g][i] = geoms[g].pose.orientation[i];
+    t.geom_group[g] = static_cast<int8_t>(geoms[g].group);
+  }
+  t.sim_warnings = sim_.sim_warnings() + mujoco_warning_count();
+  t.realtime_factor = rtf_;
+  return t;
+}
+
+}  // namespace fg::sim
