@@ -4,8 +4,9 @@
 // Real time only. Safety behaviour (bus watchdog, stale commands, clamps, fault latch and the torque-edge
 // reset) is documented in docs/hw_driver.md.
 //
-// Exit codes: 0 clean shutdown (SIGINT/SIGTERM), 2 bad flags or configuration, 3 serial port or servo
-// start-up failure, 4 LCM failure, 5 unexpected error.
+// Exit codes (docs/ARCHITECTURE.md): 0 clean shutdown (SIGINT/SIGTERM), 1 unexpected error, 2 bad flags
+// or configuration (including --clock sim: hardware runs in real time only), 3 the LCM bus, the serial
+// port or the servos could not be opened or started.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -45,6 +46,7 @@ struct Flags {
   std::string lcm_url;
   double stats_period_s = 10.0;
   int rt_priority = 0;
+  std::string clock = "real";
 };
 
 std::vector<int> parse_ids(const std::string& text) {
@@ -107,6 +109,7 @@ int do_main(int argc, char** argv) {
       ->check(CLI::IsMember({"hold", "torque_off"}));
   app.add_option("--lcm-url", f.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else udpm ttl=0)");
   app.add_option("--stats-period", f.stats_period_s, "period of the statistics log line, s (0 = never)");
+  app.add_option("--clock", f.clock, "clock mode; hardware runs in real time only")->check(CLI::IsMember({"real", "sim"}));
   app.add_option("--rt-priority", f.rt_priority, "SCHED_FIFO priority of the bus loop, 1..99 (0 = normal scheduling)");
   try {
     app.parse(argc, argv);
@@ -114,6 +117,10 @@ int do_main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  if (f.clock != "real") {
+    FG_LOG_ERROR("--clock %s: the hardware driver runs in real time only (use --clock real)", f.clock.c_str());
+    return 2;
+  }
   fg::hw_driver::HwDriverConfig cfg;
   try {
     if (!f.config_file.empty()) cfg = fg::hw_driver::load_config(f.config_file);
@@ -152,7 +159,7 @@ int do_main(int argc, char** argv) {
     bus = std::make_unique<fg::Bus>(f.lcm_url);
   } catch (const std::exception& e) {
     FG_LOG_ERROR("LCM: %s", e.what());
-    return 4;
+    return 3;
   }
   fg::HealthReporter health(*bus, fglcm::health_t::PROC_HW_DRIVER);
 
@@ -235,6 +242,6 @@ int main(int argc, char** argv) {
     return do_main(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hw_driver: unexpected error: %s\n", e.what());
-    return 5;
+    return 1;
   }
 }

@@ -144,6 +144,8 @@ TEST(HwDriverProcess, BadFlagsAndConfigExitTwo) {
   EXPECT_EQ(WEXITSTATUS(std::system((bin + " --stale-policy panic >/dev/null 2>&1").c_str())), 2);
   EXPECT_EQ(WEXITSTATUS(std::system((bin + " --config /nonexistent.json >/dev/null 2>&1").c_str())), 2);
   EXPECT_EQ(WEXITSTATUS(std::system((bin + " --ids 1,2,3 >/dev/null 2>&1").c_str())), 2);
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " --clock sim >/dev/null 2>&1").c_str())), 2);
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " --help >/dev/null 2>&1").c_str())), 0);
 }
 
 }  // namespace
