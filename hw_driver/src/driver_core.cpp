@@ -252,8 +252,9 @@ bool HandDriver::on_command(const CommandIn& cmd, Clock::time_point now) {
       report("reset requested (torque_enable all false -> all true)");
     }
   }
-  // Clamp and convert; counted once per clamped value.
+  // Clamp and convert; a command with any clamped value counts once (as sim_driver counts).
   const bool following = status_.state != DriverState::kFault && reset_phase_ == ResetPhase::kNone;
+  bool clamped = false;
   for (std::size_t m = 0; m < kNumMotors; ++m) {
     const MotorConfig& mc = cfg_.motors[m];
     Motor& mo = motors_[m];
@@ -261,23 +262,24 @@ bool HandDriver::on_command(const CommandIn& cmd, Clock::time_point now) {
     if (!following) continue;
     double goal = cmd.goal_position[m];
     if (goal < mc.min_rad || goal > mc.max_rad) {
-      ++clamped_;
+      clamped = true;
       goal = std::clamp(goal, mc.min_rad, mc.max_rad);
     }
     double amps = cmd.current_limit[m] == 0.0 ? mc.default_current_a : cmd.current_limit[m];
     if (amps > mc.current_limit_a) {
-      ++clamped_;
+      clamped = true;
       amps = mc.current_limit_a;
     }
     double speed = cmd.profile_velocity[m] == 0.0 ? mc.default_profile_velocity_rad_s : cmd.profile_velocity[m];
     if (speed > mc.max_profile_velocity_rad_s) {
-      ++clamped_;
+      clamped = true;
       speed = mc.max_profile_velocity_rad_s;
     }
     mo.goal_ticks = mc.slack_offset_ticks + mc.direction * dxl::rad_to_ticks(goal);
     mo.current_raw = std::max<std::int16_t>(1, dxl::amps_to_current_raw(amps));
     mo.profile_raw = dxl::rad_s_to_profile_velocity_raw(speed);
   }
+  if (clamped) ++clamped_;
   if (following) apply_command_targets();
   return true;
 }

@@ -161,6 +161,11 @@ TEST(HandDriver, FullCommandStatusCycleForFourServos) {
   EXPECT_LT(rig.dut.last_cycle().bus_time_us, 2000.0);
 }
 
+CommandIn c2_from(CommandIn c, std::int64_t seq) {
+  c.seq = seq;
+  return c;
+}
+
 TEST(HandDriver, ClampsAndRejectsAreCounted) {
   Rig rig;
   const auto now = Clock::now();
@@ -168,19 +173,21 @@ TEST(HandDriver, ClampsAndRejectsAreCounted) {
   c.current_limit[2] = 5.0;      // above the 3.21 A cap
   c.profile_velocity[3] = 50.0;  // above 4.82 rad/s
   EXPECT_TRUE(rig.dut.on_command(c, now));
+  EXPECT_TRUE(rig.dut.on_command(command(5, {0.1, 0.1, 0.1, 0.1}), now));  // nothing to clamp
+  EXPECT_TRUE(rig.dut.on_command(c2_from(c, 6), now));
   EXPECT_EQ(rig.dut.goal_ticks(0), 2048 + dxl::rad_to_ticks(2.3));
   EXPECT_EQ(rig.dut.goal_ticks(1), 2048 + dxl::rad_to_ticks(-0.3));
-  CommandIn nan = command(2, {std::nan(""), 0, 0, 0});
+  CommandIn nan = command(7, {std::nan(""), 0, 0, 0});
   EXPECT_FALSE(rig.dut.on_command(nan, now));
-  CommandIn neg = command(3, {0, 0, 0, 0});
+  CommandIn neg = command(8, {0, 0, 0, 0});
   neg.current_limit[0] = -1.0;
   EXPECT_FALSE(rig.dut.on_command(neg, now));
-  EXPECT_FALSE(rig.dut.on_command(command(1, {0, 0, 0, 0}), now));  // seq not above 1
+  EXPECT_FALSE(rig.dut.on_command(command(6, {0, 0, 0, 0}), now));  // seq not above 6
   rig.dut.count_rejected();                                          // one rejected by the subscriber
   const StatusOut& s = rig.dut.cycle(Clock::now());
-  EXPECT_EQ(s.commands_clamped, 4);
+  EXPECT_EQ(s.commands_clamped, 2);  // commands with a clamped value, as sim_driver counts
   EXPECT_EQ(s.commands_rejected, 4);
-  EXPECT_EQ(s.last_command_seq, 1);
+  EXPECT_EQ(s.last_command_seq, 6);
   EXPECT_TRUE(rig.reports_contain("rejected: motor 0 has a non-finite"));
 }
 
