@@ -32,9 +32,9 @@ target_link_libraries(tracker_eval PRIVATE fg_tracker CLI11::CLI11)
 
 # The simulator's generated object assets (sim_driver's make_assets) are the single source of object geometry.
 if(DEFINED FG_BUILD_DIR)
-  set(FG_TRACKER_ASSET_DIR ${FG_BUILD_DIR}/models/assets)
+  set(FG_TRACKER_ASSET_DIR ${FG_BUILD_DIR}/models/assets CACHE INTERNAL "generated object assets")
 else()
-  set(FG_TRACKER_ASSET_DIR ${CMAKE_BINARY_DIR}/models/assets)
+  set(FG_TRACKER_ASSET_DIR ${CMAKE_BINARY_DIR}/models/assets CACHE INTERNAL "generated object assets")
 endif()
 target_compile_definitions(tracker_eval PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")
 if(TARGET fg_assets)

@@ -339,7 +339,7 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     st = Stats();
     const double occ = coarse ? cfg_.reinit_gate_m : cfg_.occlusion_gate_m;
     const double bg = coarse ? cfg_.reinit_gate_m : cfg_.background_gate_m;
-    accumulate(T, occ, bg, !coarse && it < iterations, frame, st);
+    accumulate(T, occ, bg, cfg_.use_colour && !coarse && it < iterations, frame, st);
     // Exposure: observed grey = gain * predicted + bias over the depth inliers.
     if (st.sw > 20) {
       for (int c = 0; c < 3; ++c) {

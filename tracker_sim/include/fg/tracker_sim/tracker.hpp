@@ -27,6 +27,7 @@ enum class TrackState : int8_t { kInitializing = 0, kTracking = 1, kLost = 2, kR
 const char* to_string(TrackState s);
 
 struct TrackerConfig {
+  bool use_colour = true;            // photometric term (off = depth-only ICP, blind to a sphere's spin)
   int max_model_points = 900;        // visible model pixels sampled per frame
   int iterations = 6;                // Gauss-Newton iterations per tracking frame
   int reinit_iterations = 14;        // per re-initialisation hypothesis

@@ -1,0 +1,14 @@
+# tracker_sim tests: renderer, noise model, tracker convergence, lost track / re-initialisation, bad input.
+# All fast (a few seconds in total); long evaluations are tracker_eval's job.
+add_executable(test_tracker_sim
+  test_renderer.cpp
+  test_noise.cpp
+  test_tracker.cpp
+  test_bad_input.cpp
+)
+target_link_libraries(test_tracker_sim PRIVATE fg_tracker GTest::gtest_main)
+target_compile_definitions(test_tracker_sim PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")
+if(TARGET fg_assets)
+  add_dependencies(test_tracker_sim fg_assets)
+endif()
+gtest_discover_tests(test_tracker_sim PROPERTIES LABELS tracker_sim TIMEOUT 120 DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,180 @@
+// Tracker behaviour on short scripted sequences: convergence for cube and sphere (and the simulator's assets
+// when they are built), the colour term's necessity for a sphere, lost track and re-initialisation.
+#include "fg/tracker_sim/eval_scene.hpp"
+#include "fg/tracker_sim/objects.hpp"
+#include "fg/tracker_sim/synthetic_camera.hpp"
+#include "fg/tracker_sim/tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+namespace fg::tracker_sim {
+namespace {
+
+struct RunResult {
+  std::vector<double> err_mm;
+  std::vector<double> err_deg;
+  std::vector<TrackState> states;
+  double median_mm() const { return median(err_mm); }
+  double median_deg() const { return median(err_deg); }
+  static double median(std::vector<double> v) {
+    if (v.empty()) return 1e9;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  }
+  int count(TrackState s) const { return static_cast<int>(std::count(states.begin(), states.end(), s)); }
+};
+
+double angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const Eigen::Matrix3d d = a.transpose() * b;
+  return std::acos(std::clamp((d.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+// Runs `frames` frames of the scripted motion; `modify` may change the scene per frame (e.g. hide the object).
+template <class Modify>
+RunResult run(const ObjectMesh& mesh, int frames, uint64_t seed, TrackerConfig cfg, Modify modify) {
+  const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+  SyntheticD415 camera(mesh, D415Config{}, T_H_C, seed);
+  PoseTracker dut(mesh, camera.intrinsics(), T_H_C, cfg);
+  ScriptedMotion motion(seed, mesh.bounding_radius());
+  // Prior 3 mm and 5 deg off the first true pose.
+  Eigen::Isometry3d prior = motion.at(0).object_pose_H;
+  prior.translation() += Eigen::Vector3d(0.002, -0.002, 0.001);
+  prior.linear() = Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() *
+                   prior.linear();
+  dut.initialize(prior);
+  RunResult out;
+  RgbdFrame frame;
+  for (int k = 0; k < frames; ++k) {
+    SceneTruth truth = motion.at(k);
+    modify(k, truth, T_H_C);
+    camera.capture(truth, dut.requested_roi(), frame);
+    const TrackResult r = dut.update(frame);
+    out.states.push_back(r.state);
+    out.err_mm.push_back(1000.0 * (r.pose_H.translation() - motion.at(k).object_pose_H.translation()).norm());
+    out.err_deg.push_back(angle_deg(r.pose_H.linear(), motion.at(k).object_pose_H.linear()));
+  }
+  return out;
+}
+
+RunResult run(const ObjectMesh& mesh, int frames, uint64_t seed, TrackerConfig cfg = {}) {
+  return run(mesh, frames, seed, cfg, [](int, SceneTruth&, const Eigen::Isometry3d&) {});
+}
+
+TEST(Tracker, CubeConvergesAndFollowsTheMotion) {
+  const RunResult r = run(make_lettered_cube(0.05), 240, 3);
+  EXPECT_EQ(r.states.back(), TrackState::kTracking);
+  EXPECT_EQ(r.count(TrackState::kLost), 0);
+  EXPECT_LT(r.median_mm(), 1.0);
+  EXPECT_LT(r.median_deg(), 1.0);
+  EXPECT_LT(*std::max_element(r.err_mm.begin() + 10, r.err_mm.end()), 3.0);
+  EXPECT_LT(*std::max_element(r.err_deg.begin() + 10, r.err_deg.end()), 3.0);
+}
+
+TEST(Tracker, SphereNeedsColourToSeeItsSpin) {
+  const ObjectMesh sphere = make_patterned_sphere(0.03);
+  // Frames 600..749 of seed 5 turn the sphere by about 20 deg (the scripted motion's second segment).
+  RunResult colour_errors;
+  RunResult depth_errors;
+  {
+    TrackerConfig depth_only;
+    depth_only.use_colour = false;
+    const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+    for (int pass = 0; pass < 2; ++pass) {
+      TrackerConfig cfg = pass == 0 ? TrackerConfig{} : depth_only;
+      SyntheticD415 camera(sphere, D415Config{}, T_H_C, 5);
+      PoseTracker dut(sphere, camera.intrinsics(), T_H_C, cfg);
+      ScriptedMotion motion(5, 0.03);
+      dut.initialize(motion.at(600).object_pose_H);
+      RgbdFrame frame;
+      RunResult& out = pass == 0 ? colour_errors : depth_errors;
+      for (int k = 600; k < 750; ++k) {
+        const SceneTruth truth = motion.at(k);
+        camera.capture(truth, dut.requested_roi(), frame);
+        const TrackResult r = dut.update(frame);
+        out.states.push_back(r.state);
+        out.err_mm.push_back(1000.0 * (r.pose_H.translation() - truth.object_pose_H.translation()).norm());
+        out.err_deg.push_back(angle_deg(r.pose_H.linear(), truth.object_pose_H.linear()));
+      }
+    }
+  }
+  EXPECT_EQ(colour_errors.count(TrackState::kLost), 0);
+  EXPECT_LT(colour_errors.median_mm(), 1.0);
+  EXPECT_LT(colour_errors.median_deg(), 1.0);
+  EXPECT_LT(colour_errors.err_deg.back(), 2.0);
+  // Depth alone still finds the centre but not the spin: the rotation error grows with the turn.
+  EXPECT_LT(depth_errors.median_mm(), 1.5);
+  EXPECT_GT(depth_errors.err_deg.back(), 5.0);
+}
+
+TEST(Tracker, LosesTrackWhenHiddenAndReinitialises) {
+  // Frames 60..89: a large plate between camera and object hides it completely.
+  auto hide = [](int k, SceneTruth& t, const Eigen::Isometry3d& T_H_C) {
+    if (k < 60 || k >= 90) return;
+    Occluder plate;
+    plate.type = GeomType::kBox;
+    plate.size = Eigen::Vector3d(0.08, 0.08, 0.002);
+    plate.pose_H.linear() = T_H_C.linear();
+    plate.pose_H.translation() = T_H_C * Eigen::Vector3d(0, 0, 0.31);
+    t.occluders.push_back(plate);
+  };
+  const RunResult r = run(make_lettered_cube(0.05), 200, 4, TrackerConfig{}, hide);
+  EXPECT_EQ(r.states[55], TrackState::kTracking);
+  // Lost within a few frames of the occlusion, never "tracking" a hidden object for long.
+  const auto first_lost = std::find(r.states.begin() + 60, r.states.end(), TrackState::kLost) - r.states.begin();
+  EXPECT_LE(first_lost, 66);
+  EXPECT_EQ(r.states[80] == TrackState::kReinit || r.states[80] == TrackState::kLost, true);
+  // Back to tracking after the plate goes, with small errors.
+  const auto back = std::find(r.states.begin() + 90, r.states.end(), TrackState::kTracking) - r.states.begin();
+  EXPECT_LT(back, 140);
+  EXPECT_EQ(r.states.back(), TrackState::kTracking);
+  EXPECT_LT(r.err_mm.back(), 2.0);
+  EXPECT_LT(r.err_deg.back(), 2.0);
+}
+
+TEST(Tracker, RecoversFromABadPrior) {
+  // Start 8 mm and 35 deg off: the re-initialisation search must still lock on the right pose.
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+  SyntheticD415 camera(cube, D415Config{}, T_H_C, 9);
+  PoseTracker dut(cube, camera.intrinsics(), T_H_C);
+  ScriptedMotion motion(9, cube.bounding_radius());
+  Eigen::Isometry3d prior = motion.at(0).object_pose_H;
+  prior.translation() += Eigen::Vector3d(0.006, 0.0, -0.005);
+  prior.linear() = Eigen::AngleAxisd(35.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix() * prior.linear();
+  dut.initialize(prior);
+  RgbdFrame frame;
+  TrackResult r;
+  int k = 0;
+  for (; k < 60 && r.state != TrackState::kTracking; ++k) {
+    camera.capture(motion.at(k), dut.requested_roi(), frame);
+    r = dut.update(frame);
+  }
+  ASSERT_EQ(r.state, TrackState::kTracking) << "no lock after " << k << " frames";
+  for (int j = 0; j < 20; ++j, ++k) {
+    camera.capture(motion.at(k), dut.requested_roi(), frame);
+    r = dut.update(frame);
+  }
+  EXPECT_LT(1000.0 * (r.pose_H.translation() - motion.at(k - 1).object_pose_H.translation()).norm(), 1.5);
+  EXPECT_LT(angle_deg(r.pose_H.linear(), motion.at(k - 1).object_pose_H.linear()), 1.5);
+}
+
+TEST(Tracker, SimulatorAssetsTrack) {
+  // The simulator's generated meshes (the single source of geometry) for every object.
+  const std::string dir = FG_TRACKER_ASSET_DIR;
+  if (!std::filesystem::exists(dir + "/objects.json")) GTEST_SKIP() << "assets not built in " << dir;
+  for (const std::string& name : object_names()) {
+    const ObjectMesh mesh = load_object(name, dir);
+    const RunResult r = run(mesh, 120, 11);
+    EXPECT_EQ(r.count(TrackState::kLost), 0) << name;
+    EXPECT_LT(r.median_mm(), 1.0) << name;
+    EXPECT_LT(r.median_deg(), 1.0) << name;
+  }
+}
+
+}  // namespace
+}  // namespace fg::tracker_sim
