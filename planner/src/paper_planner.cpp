@@ -80,6 +80,7 @@ struct GoalManifold::Tree {
 
 std::vector<double> candidate_steps(double step) {
   if (!(step > 0.0) || step > kPi) throw std::invalid_argument("candidate_steps: step must be in (0, pi]");
+  if (kPi / step > 1e7) throw std::invalid_argument("candidate_steps: step below 3.2e-7 rad (Sigma too large)");
   std::vector<double> sigma;
   const auto k_max = static_cast<std::size_t>(std::ceil(kPi / step - 1e-9)) - 1;  // k s < pi
   sigma.reserve(2 * k_max + 3);

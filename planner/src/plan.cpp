@@ -24,16 +24,17 @@ namespace {
 struct Segment {
   Mode mode;
   double angle;     // signed, rad
-  int steps;        // ceil(|angle| / step)
+  int64_t steps;    // ceil(|angle| / step)
   Quat from;        // orientation at the segment start
   double t0;        // time at the segment start, s
   double rate;      // rad/s
 };
 
 // Steps needed for |angle|; a remainder below 1e-9 of a step is rounding, not a step of its own.
-int steps_for(double angle, double step) {
+int64_t steps_for(double angle, double step) {
   const double n = std::abs(angle) / step;
-  return static_cast<int>(std::ceil(n - 1e-9));
+  if (n > 1e15) throw std::invalid_argument("enumerate_plan: step too small for the rotation");
+  return static_cast<int64_t>(std::ceil(n - 1e-9));
 }
 
 }  // namespace
@@ -52,18 +53,18 @@ void enumerate_plan(const Quat& start, double step, const PlanTiming& timing, st
   const struct { Mode mode; double angle; } order[3] = {
       {Mode::kRotZ, a.psi}, {Mode::kRotX, a.theta}, {Mode::kRotZ, a.phi}};
   for (const auto& o : order) {
-    const int n = steps_for(o.angle, step);
+    const int64_t n = steps_for(o.angle, step);
     if (n == 0) continue;
     const double rate = o.mode == Mode::kRotX ? timing.rot_x_rad_per_s : timing.rot_z_rad_per_s;
     segs[nseg++] = Segment{o.mode, o.angle, n, cur, t, rate};
     cur = (o.mode == Mode::kRotX ? quat_x(o.angle) : quat_z(o.angle)) * cur;
     t += std::abs(o.angle) / rate;
   }
-  int total = 0;
+  int64_t total = 0;
   for (int i = 0; i < nseg; ++i) total += segs[i].steps;
 
-  const int max_wp = static_cast<int>(std::min<std::size_t>(max_waypoints, 1u << 30));
-  const int stride = total + 1 <= max_wp ? 1 : (total + max_wp - 2) / (max_wp - 1);
+  const auto max_wp = static_cast<int64_t>(std::min<std::size_t>(max_waypoints, std::size_t{1} << 40));
+  const int64_t stride = total + 1 <= max_wp ? 1 : (total + max_wp - 2) / (max_wp - 1);
   plan->total_steps = total;
   plan->waypoint_stride = stride;
   plan->waypoints.clear();
@@ -74,22 +75,22 @@ void enumerate_plan(const Quat& start, double step, const PlanTiming& timing, st
   // the previous one turned by a fixed stride rotation (one quaternion product, no trigonometry; drift
   // stays near 1e-15 rad); the segment's end is computed exactly from its start, so nothing accumulates
   // from one mode to the next.
-  int seg_first = 0;  // global index of the segment's first step minus one
+  int64_t seg_first = 0;  // global index of the segment's first step minus one
   for (int i = 0; i < nseg; ++i) {
     const Segment& s = segs[i];
     const bool about_x = s.mode == Mode::kRotX;
     const double sign = s.angle < 0.0 ? -1.0 : 1.0;
-    const int k_end = seg_first + s.steps;
-    const int k_first = ((seg_first / stride) + 1) * stride;  // first stored index after the segment start
+    const int64_t k_end = seg_first + s.steps;
+    const int64_t k_first = ((seg_first / stride) + 1) * stride;  // first stored index after the segment start
     const double dt = step / s.rate;
     if (k_first < k_end) {
-      const int j0 = k_first - seg_first;
-      const double a0 = sign * j0 * step;
-      const double a_stride = sign * stride * step;
+      const int64_t j0 = k_first - seg_first;
+      const double a0 = sign * static_cast<double>(j0) * step;
+      const double a_stride = sign * static_cast<double>(stride) * step;
       const Quat q_stride = about_x ? quat_x(a_stride) : quat_z(a_stride);
       Quat q = (about_x ? quat_x(a0) : quat_z(a0)) * s.from;
-      for (int j = j0; j < s.steps; j += stride) {
-        plan->waypoints.push_back(Waypoint{s.t0 + j * dt, q, s.mode});
+      for (int64_t j = j0; j < s.steps; j += stride) {
+        plan->waypoints.push_back(Waypoint{s.t0 + static_cast<double>(j) * dt, q, s.mode});
         q = q_stride * q;
       }
     }

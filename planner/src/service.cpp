@@ -27,7 +27,7 @@ void add_action(plan_t* r, int8_t mode, double magnitude) {
 PlanService::PlanService(ServiceConfig cfg) : cfg_(cfg) {
   if (cfg_.translation.available[0])
     throw std::invalid_argument("PlanService: plan_t has no x translation mode; the hand's axes must be y/z");
-  if (!(cfg_.paper_min_step_rad > 0.0) || !(cfg_.timing.rot_z_rad_per_s > 0.0) ||
+  if (!(cfg_.paper_min_step_rad > 0.0) || !(cfg_.min_step_rad >= 1e-9) || !(cfg_.timing.rot_z_rad_per_s > 0.0) ||
       !(cfg_.timing.rot_x_rad_per_s > 0.0) || !(cfg_.fast.weight_z >= 0.0) || !(cfg_.fast.weight_x >= 0.0) ||
       !(cfg_.fast.palm_stroke_rad > 0.0) || !(cfg_.fast.regrasp_cost >= 0.0) ||
       !(cfg_.translation.unreachable_tolerance_m >= 0.0))
@@ -37,6 +37,10 @@ PlanService::PlanService(ServiceConfig cfg) : cfg_(cfg) {
 int8_t PlanService::request_error(const plan_request_t& req, std::string* why) const {
   const int8_t err = fg::plan_request_error(req, why);
   if (err != plan_t::ERR_NONE) return err;
+  if (req.step < cfg_.min_step_rad) {
+    if (why) *why = "step below " + std::to_string(cfg_.min_step_rad) + " rad";
+    return plan_t::ERR_STEP;
+  }
   if (req.variant == plan_request_t::VARIANT_PAPER && req.step < cfg_.paper_min_step_rad) {
     if (why)
       *why = "paper variant needs step >= " + std::to_string(cfg_.paper_min_step_rad) + " rad (got " +
@@ -107,7 +111,7 @@ void PlanService::plan_into(const plan_request_t& req, plan_t* reply) {
   if (plan.angles.phi != 0.0) add_action(reply, plan_t::MODE_ROT_Z, plan.angles.phi);
 
   reply->num_waypoints = static_cast<int16_t>(plan.waypoints.size());
-  reply->waypoint_stride = static_cast<int16_t>(std::min(plan.waypoint_stride, 32767));
+  reply->waypoint_stride = static_cast<int16_t>(std::min<int64_t>(plan.waypoint_stride, 32767));
   for (std::size_t i = 0; i < plan.waypoints.size(); ++i) {
     const Waypoint& w = plan.waypoints[i];
     reply->waypoint_orientation[i][0] = w.orientation.w();

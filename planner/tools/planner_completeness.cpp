@@ -71,7 +71,7 @@ int do_main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto rep = fg::planner::run_completeness(cases, opt);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("completeness variant=%s cases=%zu failures=%zu max_residual=%.3g mean_total_rotation_deg=%.3f "
+    std::printf("completeness variant=%s cases=%zu failures=%zu max_residual=%.6g mean_total_rotation_deg=%.3f "
                 "seconds=%.1f\n",
                 fg::planner::to_string(v), rep.cases, rep.failures, rep.max_residual,
                 rep.mean_total_rotation / fg::planner::kDegToRad, secs);

@@ -78,6 +78,18 @@ TEST(Enumerate, RejectsBadArguments) {
   PlanTiming bad;
   bad.rot_x_rad_per_s = 0.0;
   EXPECT_THROW(enumerate_plan(Quat::Identity(), 0.1, bad, 10, &p), std::invalid_argument);
+  p.angles = {1.0, 0.0, 0.0};
+  EXPECT_THROW(enumerate_plan(Quat::Identity(), 1e-300, {}, 10, &p), std::invalid_argument);
+}
+
+TEST(Enumerate, TinyStepsStayBounded) {
+  // 3 rad in 1e-9 rad steps: 3e9 steps, more than an int holds; 1024 waypoints kept.
+  SO3Plan p;
+  p.angles = {-3.0, 0.0, 0.0};
+  enumerate_plan(Quat::Identity(), 1e-9, {}, kDefaultMaxWaypoints, &p);
+  EXPECT_EQ(p.total_steps, 3000000000LL);
+  EXPECT_LE(p.waypoints.size(), kDefaultMaxWaypoints);
+  EXPECT_LT(geodesic_distance(p.waypoints.back().orientation, quat_z(-3.0)), 1e-12);
 }
 
 }  // namespace

@@ -100,6 +100,7 @@ TEST(PlanService, BadRequestsGetErrorRepliesAndAreCounted) {
       {"step = 0", [](plan_request_t& r) { r.step = 0.0; }, plan_t::ERR_STEP},
       {"step > pi/2", [](plan_request_t& r) { r.step = 1.6; }, plan_t::ERR_STEP},
       {"step < 0", [](plan_request_t& r) { r.step = -0.01; }, plan_t::ERR_STEP},
+      {"step below the service minimum", [](plan_request_t& r) { r.step = 1e-12; }, plan_t::ERR_STEP},
       {"paper step below its minimum",
        [](plan_request_t& r) { r.variant = plan_request_t::VARIANT_PAPER; r.step = 1e-6; }, plan_t::ERR_STEP},
       {"unknown variant", [](plan_request_t& r) { r.variant = 7; }, plan_t::ERR_VARIANT},
@@ -123,7 +124,7 @@ TEST(PlanService, BadRequestsGetErrorRepliesAndAreCounted) {
     std::string why;
     EXPECT_TRUE(fg::validate(reply, &why)) << why;
   }
-  EXPECT_EQ(dut.counts().by_error[+plan_t::ERR_STEP], 4);
+  EXPECT_EQ(dut.counts().by_error[+plan_t::ERR_STEP], 5);
   EXPECT_EQ(dut.counts().ok, 0);
   // And a good request still works afterwards.
   dut.handle(good_request(), 6, &reply);

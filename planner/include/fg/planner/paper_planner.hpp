@@ -30,7 +30,8 @@
 
 namespace fg::planner {
 
-// Sigma for step s: 0, s, -s, ..., k s, -k s (k s < pi), then pi, -pi. s in (0, pi].
+// Sigma for step s: 0, s, -s, ..., k s, -k s (k s < pi), then pi, -pi. s in (0, pi] and not below
+// 3.2e-7 rad (2e7 entries); throws std::invalid_argument otherwise.
 std::vector<double> candidate_steps(double step);
 
 // The goal's expanded z-manifold and its KD-tree. Built once per (goal, step); immutable after.

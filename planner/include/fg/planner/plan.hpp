@@ -41,14 +41,15 @@ struct SO3Plan {
   double residual_paper = 0.0;    // dist_R(plan end, goal), rad
   double residual_geodesic = 0.0; // geodesic angle (plan end, goal), rad
   std::vector<Waypoint> waypoints;  // start first, plan end last
-  int waypoint_stride = 1;        // plan steps per stored waypoint
-  int total_steps = 0;            // steps of size sigma_R (the last of each mode may be shorter)
+  int64_t waypoint_stride = 1;    // plan steps per stored waypoint
+  int64_t total_steps = 0;        // steps of size sigma_R (the last of each mode may be shorter)
   std::size_t candidates = 0;     // (psi, theta) pairs tried by the paper search (0 for fast)
 };
 
 // Enumerates the path start -> Rz(psi) -> Rx(theta) -> Rz(phi) in steps of `step` rad (the last step of
 // each mode is the remainder), mode by mode, skipping zero rotations. Fills plan->waypoints,
-// waypoint_stride and total_steps. Keeps at most max_waypoints (>= 2) waypoints. step > 0.
+// waypoint_stride and total_steps. Keeps at most max_waypoints (>= 2) waypoints. step > 0 (throws
+// std::invalid_argument otherwise, or if a rotation would take more than 1e15 steps).
 void enumerate_plan(const Quat& start, double step, const PlanTiming& timing, std::size_t max_waypoints,
                     SO3Plan* plan);
 

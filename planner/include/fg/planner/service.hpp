@@ -3,7 +3,8 @@
 // Validation: fg::plan_request_error (non-finite field, non-unit quaternion, rho <= 0, step outside
 // (0, pi/2], unknown variant, step_translation < 0), plus this planner's own limit: the paper variant
 // searches a |Sigma|^2 grid, so a paper request with step < paper_min_step_rad is answered ERR_STEP
-// instead of stalling the service. Every rejected request gets a STATUS_BAD_REQUEST reply with its
+// instead of stalling the service, and any request with step < min_step_rad (1e-6 rad: a plan of more
+// than ~10 million steps) is answered ERR_STEP too. Every rejected request gets a STATUS_BAD_REQUEST reply with its
 // error_code and is counted.
 //
 // A good request gets Alg. 1 (the requested variant) and, if step_translation > 0, Alg. 2:
@@ -31,6 +32,7 @@ namespace fg::planner {
 
 struct ServiceConfig {
   double paper_min_step_rad = 0.5 * kDegToRad;  // smallest sigma_R the paper variant accepts, rad
+  double min_step_rad = 1e-6;  // smallest sigma_R any variant accepts, rad (keeps waypoint_stride in int16)
   FastConfig fast;
   TranslationConfig translation;
   PlanTiming timing;
