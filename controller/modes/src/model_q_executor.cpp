@@ -34,6 +34,7 @@ ModelQExecutor::ModelQExecutor(const ObjectModel& object, const GaitConfig& conf
     : object_(object), cfg_(config), axle_z_(config.axle_z), axle_light_z_(config.axle_z_light) {
   pinch_drag_[0] = cfg_.pinch_drag;
   pinch_drag_[1] = cfg_.pinch_drag_light;
+  roll_bias_ = cfg_.roll_bias;
   for (int i = 0; i < kNumMotors; ++i) cmd_.torque_enable[i] = true;
   set_pair(cfg_.pair_open, cfg_.pair_current, cfg_.pair_speed);
   set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, cfg_.finger_open_speed);
@@ -450,26 +451,26 @@ void ModelQExecutor::plan_open_fingers(double speed) {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_release_fingers() {
+void ModelQExecutor::plan_release_fingers(double pinch_current, double after_current) {
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
   auto free_since = std::make_shared<int64_t>(-1);
   Phase ph;
   ph.name = "3-4 release";
   ph.max_s = 4.0;
-  ph.enter = [this, free_since] {
+  ph.enter = [this, free_since, pinch_current] {
     *free_since = -1;
     servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
-    set_pair(cfg_.pair_close_goal, cfg_.pair_release_current, cfg_.pair_speed);
+    set_pair(cfg_.pair_close_goal, pinch_current, cfg_.pair_speed);
   };
-  ph.tick = [this, free_since] {
+  ph.tick = [this, free_since, after_current] {
     const bool free = motors_.current[kF3] < cfg_.finger_free_current && motors_.current[kF4] < cfg_.finger_free_current;
     if (*free_since < 0) {
       servo_s_ -= cfg_.finger_release_speed * dt_;
       set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
-      if (free && servo_s_ < fingers_contact_mean_) {
+      if (free && servo_s_ < fingers_contact_mean_ - 0.02) {
         *free_since = now_;
-        set_pair(cfg_.pair_close_goal, cfg_.pair_swing_current, cfg_.pair_speed);
+        set_pair(cfg_.pair_close_goal, after_current, cfg_.pair_speed);
         set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, cfg_.finger_open_speed);
       }
       return false;
@@ -553,7 +554,7 @@ void ModelQExecutor::plan_settle() {
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
   plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol);
   plan_close_pair(cfg_.pair_current);
-  plan_open_fingers(cfg_.finger_open_speed);
+  plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
   plan_wait_rest("settle: rest", 0.1, 1.0);
   Phase mark;
   mark.name = "settled";
@@ -573,7 +574,7 @@ void ModelQExecutor::plan_yaw_regrasp() {
   plan_palm([this] { return yaw_residual(); }, "yaw: palm back");
   plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol);
   plan_close_pair(cfg_.pair_current);
-  plan_open_fingers(cfg_.finger_open_speed);
+  plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
   plan_wait_rest("yaw: rest", 0.1, 1.0);
   Phase mark;
   mark.name = "yaw: regrasped";
@@ -594,7 +595,8 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   auto aim = [this] {
     const double done = twist_angle(orientation() * cycle_q0_.inverse(), Eigen::Vector3d::UnitX());
     double a = std::clamp(cycle_target_ - done, -1.9, 1.9);
-    if (std::abs(a) > 1e-3) a += std::copysign(cfg_.roll_bias, a);
+    swing_aim_ = a;
+    if (std::abs(a) > 1e-3) a += std::copysign(roll_bias_, a);
     // Centre of mass at angle a (about +x) before straight below the axle: it falls through a.
     return Eigen::Vector2d(-cfg_.swing_radius * std::sin(a),
                            axle_light_z_ - cfg_.swing_radius * std::cos(a) - pinch_drag_[1]);
@@ -609,7 +611,7 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     return true;
   };
   phases_.push_back(std::move(mark));
-  plan_release_fingers();
+  plan_release_fingers(cfg_.pair_release_current, cfg_.pair_swing_current);
   plan_wait_rest("roll: swing", 0.3, cfg_.swing_timeout_s);
   Phase swung;
   swung.name = "roll: swung";
@@ -619,6 +621,13 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     repinch_z0_ = com().z();
     // The swing is a rotation about the pinch axle: its fixed point in the y-z plane is the axle.
     const double d = twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX());
+    if (std::abs(swing_aim_) > 0.05) {
+      // Shortfall of this swing along its aim (the bias that was added is part of what was asked).
+      const double asked = swing_aim_ + std::copysign(roll_bias_, swing_aim_);
+      const double short_by = std::copysign(1.0, swing_aim_) * (asked - d);
+      roll_bias_ += cfg_.roll_bias_learn_rate * (std::clamp(short_by, 0.0, cfg_.roll_bias_max) - roll_bias_);
+      if (trace_) trace(fmt("swing aimed %.1f deg (+bias), got %.1f: bias -> %.1f deg", swing_aim_ * 180 / M_PI, d * 180 / M_PI, roll_bias_ * 180 / M_PI));
+    }
     if (std::abs(d) > 0.35) {
       Eigen::Matrix2d R;
       R << std::cos(d), -std::sin(d), std::sin(d), std::cos(d);

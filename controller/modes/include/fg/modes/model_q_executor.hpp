@@ -61,7 +61,7 @@ struct GaitConfig {
   double finger_max = 1.4;               // no contact before this = nothing to grip
   double finger_open_speed = 2.5;
   double finger_release_speed = 0.45;    // rad/s of the tendon sum in the coordinated release
-  double finger_free_current = 0.04;     // A: below this a finger no longer presses on the object
+  double finger_free_current = 0.10;     // A: below this (and past contact) a finger is off the object
   // Palm rotary joint (motor 3), rad.
   double palm_limit = 0.925;             // 53 deg, inside the 55 deg hard stops
   double palm_speed = 2.0;
@@ -88,7 +88,10 @@ struct GaitConfig {
   double swing_radius = 0.009;           // centre of mass off the axle before a swing
   // Roll.
   double roll_max_step = 1.66;           // rad (95 deg) per swing
-  double roll_bias = 0.0;                // rad added to each swing's aim (swings stop short on friction)
+  double roll_bias = 0.10;               // rad added to each swing's aim at first (swings stop short on
+                                         // friction); then learned from each swing's shortfall
+  double roll_bias_learn_rate = 0.4;
+  double roll_bias_max = 0.35;
   double swing_timeout_s = 2.5;
   // Rest detection from the pose estimates.
   double rest_angular_speed = 0.30;      // rad/s
@@ -131,6 +134,7 @@ class ModelQExecutor : public ModeExecutor {
   double axle_z(bool light = false) const { return light ? axle_light_z_ : axle_z_; }
   double pinch_drag(bool light) const { return pinch_drag_[light ? 1 : 0]; }
   int64_t swings() const { return swings_; }
+  double roll_bias() const { return roll_bias_; }
   const InputRejects& rejects() const { return rejects_; }
   const GaitConfig& config() const { return cfg_; }
   const ObjectModel& object() const { return object_; }
@@ -167,7 +171,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_open_fingers(double speed);
   // Coordinated release onto the 1-2 pinch: the 3-4 tendon sum falls, their difference is kept (the
   // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
-  void plan_release_fingers();
+  void plan_release_fingers(double pinch_current, double after_current);
   void plan_palm(std::function<double()> target, const std::string& name);
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol);
   void plan_wait_rest(const std::string& name, double min_s, double max_s);
@@ -231,6 +235,8 @@ class ModelQExecutor : public ModeExecutor {
   Eigen::Vector3d swing_com0_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond swing_q0_ = Eigen::Quaterniond::Identity();
   double cycle_target_ = 0.0;
+  double swing_aim_ = 0.0;       // aim (without bias) when the light pinch closed
+  double roll_bias_ = 0.0;       // learned swing shortfall, rad
   Eigen::Quaterniond cycle_q0_ = Eigen::Quaterniond::Identity();
 
   // Hand state.
