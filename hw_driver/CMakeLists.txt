@@ -18,6 +18,7 @@ add_library(fg_dxl_virtual STATIC
   src/servo_plant.cpp
   src/virtual_servo.cpp
   src/virtual_servo_bus.cpp
+  src/dxl_fuzz.cpp
 )
 add_library(fg::dxl_virtual ALIAS fg_dxl_virtual)
 target_link_libraries(fg_dxl_virtual PUBLIC fg_dxl Threads::Threads)
@@ -47,3 +48,7 @@ target_link_libraries(hw_driver_bench PRIVATE fg_hw_driver fg_dxl_virtual CLI11:
 # A stand-alone virtual servo bus (first-order plant) on a pty, for trying hw_driver without hardware.
 add_executable(virtual_servo_bus apps/virtual_servo_bus_main.cpp)
 target_link_libraries(virtual_servo_bus PRIVATE fg_dxl_virtual CLI11::CLI11)
+
+# Long fuzzing runs of the receive path (the tests run 100,000 packets; this runs as many as asked).
+add_executable(dxl_fuzz apps/dxl_fuzz_main.cpp)
+target_link_libraries(dxl_fuzz PRIVATE fg_dxl_virtual CLI11::CLI11)

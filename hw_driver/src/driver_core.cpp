@@ -65,7 +65,18 @@ int HandDriver::motor_of(int servo_id) const {
 }
 
 void HandDriver::report(const std::string& text) {
-  if (reports_.size() < kMaxReports) reports_.push_back(text);
+  const auto now = Clock::now();
+  if (repeats_.size() > kMaxReports) repeats_.clear();
+  Repeat& r = repeats_[text];
+  if (r.last != Clock::time_point{} && now - r.last < std::chrono::seconds(1)) {
+    ++r.suppressed;
+    return;
+  }
+  std::string line = text;
+  if (r.suppressed > 0) line += " (and " + std::to_string(r.suppressed) + " more in the last second)";
+  r.last = now;
+  r.suppressed = 0;
+  if (reports_.size() < kMaxReports) reports_.push_back(line);
 }
 
 std::vector<std::string> HandDriver::take_reports() {

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -107,7 +108,8 @@ class HandDriver {
   void stop();
 
   HealthOut health(Clock::time_point now) const;
-  // Human-readable fault reports since the last call, e.g. "servo 2 (finger_3): CRC error in sync read reply".
+  // Human-readable fault reports since the last call, e.g. "servo 2 (finger_3): CRC error (sync read reply)".
+  // The same text is given at most once a second, with the count of repeats folded into it.
   std::vector<std::string> take_reports();
   const CycleInfo& last_cycle() const { return info_; }
   const FaultCounters& counters() const { return bus_.counters(); }
@@ -178,6 +180,11 @@ class HandDriver {
   std::deque<Clock::time_point> cycle_times_;
   std::deque<std::pair<Clock::time_point, std::string>> recent_faults_;
   std::vector<std::string> reports_;
+  struct Repeat {
+    Clock::time_point last{};
+    int suppressed = 0;
+  };
+  std::map<std::string, Repeat> repeats_;  // identical reports within a second are folded
   std::uint8_t watchdog_raw_ = 0;
 };
 
