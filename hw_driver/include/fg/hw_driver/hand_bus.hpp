@@ -2,8 +2,10 @@
 // status, SyncWrite (no status) and SyncRead of the present current/velocity/position block. Every reply
 // is checked (CRC, ID, instruction, length, error byte), and each problem becomes one counted FaultEvent:
 // a missing reply is blamed on a CRC error or a wrong-ID reply seen in the same transaction if there was
-// one, on a truncated reply if its header arrived, else it is a timeout. Never blocks past a deadline
-// computed from the bytes on the wire plus a margin.
+// one, on a truncated reply if its header arrived, else it is a timeout. A reply from a servo of this bus
+// that was not asked, came twice or has another length is a late reply of an earlier transaction: noise,
+// not this transaction's answer. Never blocks past a deadline computed from the bytes on the wire plus a
+// margin.
 #pragma once
 
 #include <chrono>
