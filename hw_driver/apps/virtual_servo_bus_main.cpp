@@ -1,6 +1,6 @@
 // virtual_servo_bus: four simulated XM430 servos (first-order plant) on a pseudo-terminal, so hw_driver
-// can be tried without hardware: `virtual_servo_bus --link /tmp/fake_hand` then
-// `hw_driver --port /tmp/fake_hand`. Prints the pty's path; runs until SIGINT/SIGTERM.
+// can be tried without hardware: `virtual_servo_bus --link ./fake_hand` then
+// `hw_driver --port ./fake_hand`. Prints the pty's path; runs until SIGINT/SIGTERM.
 // Exit codes: 0 clean stop, 1 no pty or the link could not be made, 2 bad flags.
 #include <CLI/CLI.hpp>
 
