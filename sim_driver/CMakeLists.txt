@@ -70,7 +70,7 @@ target_link_libraries(sim_render PRIVATE fg_sim fg_sim_render CLI11::CLI11 openc
 add_dependencies(sim_render fg_assets)
 
 # --- the process ----------------------------------------------------------------------------------------
-add_library(fg_sim_node src/driver_node.cpp)
+add_library(fg_sim_node src/driver_node.cpp src/driver_loops.cpp)
 target_link_libraries(fg_sim_node PUBLIC fg_sim fg::common)
 
 add_executable(sim_driver apps/sim_driver_main.cpp)

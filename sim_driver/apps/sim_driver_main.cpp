@@ -4,12 +4,9 @@
 // clock master (SIM_CLOCK / SIM_ACK with the configured participants), as fast as they allow.
 // Exit codes: 0 done or stopped by a signal, 1 the simulation diverged, 2 bad flags or config,
 // 3 the model or the bus could not be opened.
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <sstream>
+#include <memory>
 #include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -18,15 +15,13 @@
 #include "fg/common/config.hpp"
 #include "fg/common/lockstep.hpp"
 #include "fg/common/log.hpp"
-#include "fg/common/rate_loop.hpp"
 #include "fg/common/shutdown.hpp"
+#include "fg/sim/driver_loops.hpp"
 #include "fg/sim/driver_node.hpp"
 #include "fg/sim/hand_sim.hpp"
 #include "fg/sim/mujoco_handlers.hpp"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 struct Config {
   std::string object = "cube";
@@ -42,87 +37,6 @@ struct Config {
   double ack_timeout = 5.0;         // s (wall) to wait for an ack later
 };
 
-std::vector<int8_t> parse_participants(const std::string& list) {
-  std::vector<int8_t> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(fg::parse_process_name(item));
-  }
-  return out;
-}
-
-int run_real(fg::Bus& bus, fg::sim::DriverNode& node, const Config& cfg) {
-  auto loop = fg::FixedRateLoop::from_rate(cfg.status_rate, [&bus](Clock::time_point deadline) {
-    while (!fg::shutdown_requested() && Clock::now() < deadline) {
-      bus.wait_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(20)));
-    }
-  });
-  const int64_t dt_us = 1000;  // physics runs whole 1 ms steps in real time
-  Clock::time_point origin = Clock::now();
-  int64_t sim_origin = node.sim_utime();
-  auto rtf_wall = Clock::now();
-  int64_t rtf_sim = node.sim_utime();
-  int64_t skipped_us = 0;
-  while (!fg::shutdown_requested()) {
-    loop.wait_next();
-    bus.poll();
-    const int64_t wall_us = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - origin).count();
-    int64_t target = sim_origin + wall_us;
-    if (target - node.sim_utime() > 100000) {
-      // More than 0.1 s behind wall time: skip ahead instead of bursting (the rtf shows it).
-      skipped_us += target - node.sim_utime();
-      sim_origin -= target - node.sim_utime();
-      target = node.sim_utime();
-    }
-    target -= target % dt_us;
-    node.advance_to(target);
-    node.tick(fg::wall_utime());
-    const double elapsed = std::chrono::duration<double>(Clock::now() - rtf_wall).count();
-    if (elapsed >= 1.0) {
-      node.set_realtime_factor((node.sim_utime() - rtf_sim) * 1e-6 / elapsed);
-      rtf_wall = Clock::now();
-      rtf_sim = node.sim_utime();
-    }
-    if (cfg.duration > 0.0 && node.sim_utime() >= static_cast<int64_t>(cfg.duration * 1e6)) break;
-  }
-  if (skipped_us > 0) FG_LOG_WARN("fell behind wall time; skipped %.3f s", skipped_us * 1e-6);
-  FG_LOG_INFO("real-time loop: %lld overruns", static_cast<long long>(loop.overruns()));
-  return 0;
-}
-
-int run_lockstep(fg::Bus& bus, fg::sim::DriverNode& node, const Config& cfg) {
-  fg::LockstepMasterOptions mo;
-  mo.participants = parse_participants(cfg.participants);
-  mo.startup_timeout_s = cfg.startup_timeout;
-  mo.ack_timeout_s = cfg.ack_timeout;
-  fg::LockstepMaster master(bus, mo);
-  int64_t tick = 0;
-  const auto wall0 = Clock::now();
-  auto rtf_wall = wall0;
-  int64_t rtf_sim = node.sim_utime();
-  while (!fg::shutdown_requested()) {
-    node.tick(node.sim_utime());
-    const int64_t own_next = node.next_status_utime();
-    const auto result = master.tick(node.sim_utime(), tick++, own_next);
-    if (result.stopped) break;
-    for (int8_t p : result.dropped) node.participant_dropped(fg::process_name(p));
-    int64_t target = std::min(result.earliest_due_utime, own_next);
-    if (target <= node.sim_utime()) target = own_next;
-    node.advance_to(target);
-    const double elapsed = std::chrono::duration<double>(Clock::now() - rtf_wall).count();
-    if (elapsed >= 1.0) {
-      node.set_realtime_factor((node.sim_utime() - rtf_sim) * 1e-6 / elapsed);
-      rtf_wall = Clock::now();
-      rtf_sim = node.sim_utime();
-    }
-    if (cfg.duration > 0.0 && node.sim_utime() >= static_cast<int64_t>(cfg.duration * 1e6)) break;
-  }
-  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
-  if (wall > 0) node.set_realtime_factor(node.sim_utime() * 1e-6 / wall);
-  return 0;
-}
-
 int do_main(int argc, char** argv) {
   fg::log::set_process_name("sim_driver");
   CLI::App app{"Simulated Model Q hand (MuJoCo) behind a Dynamixel-like servo bus"};
@@ -132,7 +46,7 @@ int do_main(int argc, char** argv) {
   bind.add("object", &cfg.object, "object: cube, sphere, truck, duck, bunny");
   bind.add("models_dir", &cfg.models_dir, "directory with scene_<object>.xml and assets/ (default: build tree)");
   bind.add("clock", &cfg.clock, "real (follow wall time) or sim (lockstep clock master)");
-  bind.add("participants", &cfg.participants, "lockstep participants that must acknowledge, comma-separated");
+  bind.add("participants", &cfg.participants, "lockstep participants that must acknowledge, comma-separated, or none");
   bind.add("duration", &cfg.duration, "simulated time to run, s (0 = until stopped)");
   bind.add("status_rate", &cfg.status_rate, "HAND_STATUS / SIM_TRUTH rate, Hz");
   bind.add("watchdog", &cfg.watchdog, "time without a command before holding the last goals, s");
@@ -146,7 +60,7 @@ int do_main(int argc, char** argv) {
     app.parse(argc, argv);
     bind.apply_file();
     fg::parse_clock_mode(cfg.clock);
-    parse_participants(cfg.participants);
+    fg::sim::parse_participants(cfg.participants);
     if (cfg.status_rate < 10.0 || cfg.status_rate > 1000.0) throw std::invalid_argument("status_rate not in [10, 1000] Hz");
     if (cfg.watchdog <= 0.0) throw std::invalid_argument("watchdog must be > 0 s");
   } catch (const CLI::ParseError& e) {
@@ -186,10 +100,15 @@ int do_main(int argc, char** argv) {
   FG_LOG_INFO("object %s, scene %s, clock %s, bus %s", cfg.object.c_str(), sim->scene_path().c_str(),
               cfg.clock.c_str(), bus->url().c_str());
 
-  const auto wall0 = Clock::now();
-  const int rc = fg::parse_clock_mode(cfg.clock) == fg::ClockMode::kReal ? run_real(*bus, node, cfg)
-                                                                          : run_lockstep(*bus, node, cfg);
-  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  fg::sim::LoopOptions lo;
+  lo.duration_s = cfg.duration;
+  lo.participants = fg::sim::parse_participants(cfg.participants);
+  lo.startup_timeout_s = cfg.startup_timeout;
+  lo.ack_timeout_s = cfg.ack_timeout;
+  const auto rep = fg::parse_clock_mode(cfg.clock) == fg::ClockMode::kReal
+                       ? fg::sim::run_realtime(*bus, node, cfg.status_rate, lo)
+                       : fg::sim::run_lockstep(*bus, node, lo);
+  const double wall = rep.wall_s;
   node.health().publish_now(node.sim_utime());
   std::printf("sim_driver: object=%s sim_s=%.3f wall_s=%.3f rtf=%.2f commands=%lld rejected=%lld clamped=%lld "
               "perturbations=%lld dropped=%d diverged=%d\n",
@@ -198,7 +117,6 @@ int do_main(int argc, char** argv) {
               static_cast<long long>(node.commands_clamped()), static_cast<long long>(node.perturbations_applied()),
               sim->dropped() ? 1 : 0, sim->diverged() ? 1 : 0);
   std::fflush(stdout);
-  if (rc != 0) return rc;
   return sim->diverged() ? 1 : 0;
 }
 

@@ -7,7 +7,10 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
+
+#include "fg/assets/convex_hull.hpp"
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -128,6 +131,32 @@ void long_axis_along_x(Mesh* mesh) {
   const Eigen::Vector3d ext = mesh->bbox_max() - mesh->bbox_min();
   if (ext.x() >= ext.y()) return;
   for (auto& v : mesh->vertices) v = Eigen::Vector3d(-v.y(), v.x(), v.z());
+}
+
+double rest_on_stable_face(Mesh* mesh, const Eigen::Vector3d& com) {
+  const ConvexHull hull = convex_hull(mesh->vertices);
+  double best_dot = -2.0;
+  Eigen::Vector3d best_n(0, 0, -1);
+  for (const auto& t : hull.triangles) {
+    const Eigen::Vector3d& a = hull.vertices[t[0]];
+    const Eigen::Vector3d& b = hull.vertices[t[1]];
+    const Eigen::Vector3d& c = hull.vertices[t[2]];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() <= 0) continue;
+    n.normalize();
+    const double down = -n.z();
+    if (down <= best_dot) continue;
+    // Projection of the centre of mass along n onto the face plane: inside the triangle?
+    const Eigen::Vector3d p = com - n * n.dot(com - a);
+    const bool inside = n.dot((b - a).cross(p - a)) >= 0 && n.dot((c - b).cross(p - b)) >= 0 &&
+                        n.dot((a - c).cross(p - c)) >= 0;
+    if (!inside) continue;
+    best_dot = down;
+    best_n = n;
+  }
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(best_n, Eigen::Vector3d(0, 0, -1));
+  for (auto& v : mesh->vertices) v = com + q * (v - com);
+  return Eigen::AngleAxisd(q).angle();
 }
 
 double scale_to_size(Mesh* mesh, double size) {

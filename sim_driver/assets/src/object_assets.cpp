@@ -142,8 +142,12 @@ ObjectReport build_mesh_object(const fs::path& out, const std::string& name, Mes
   long_axis_along_x(&mesh);
   const double scale = scale_to_size(&mesh, size);
   VoxelGrid grid = voxelize(mesh, opt.voxels_on_longest);
-  const MassProperties mp = mass_properties(grid, opt.density);
+  MassProperties mp = mass_properties(grid, opt.density);
   if (mp.volume <= 0) throw std::runtime_error(name + ": voxelisation found no solid");
+  // Stand it on the face it rests on, then measure again in the levelled pose.
+  const double tilt = rest_on_stable_face(&mesh, mp.com);
+  grid = voxelize(mesh, opt.voxels_on_longest);
+  mp = mass_properties(grid, opt.density);
   // Object frame: origin at the centre of mass, axes of the (z-up, long-axis-y) mesh.
   translate(&mesh, -mp.com);
   grid.origin -= mp.com;
@@ -192,6 +196,7 @@ ObjectReport build_mesh_object(const fs::path& out, const std::string& name, Mes
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.info = {{"size_m", vec(ext)},
             {"scale", scale},
+            {"levelling_tilt_rad", tilt},
             {"mass_kg", mass},
             {"volume_m3", mp.volume},
             {"inertia_kgm2", inertia_json(mp.inertia)},

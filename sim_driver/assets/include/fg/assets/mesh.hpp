@@ -35,6 +35,11 @@ void y_up_to_z_up(Mesh* mesh);
 // Rotates about z by 90 deg if needed so the longest horizontal extent lies along x (the rotary pair
 // pinches the long way, fingers 3-4 take the flatter sides).
 void long_axis_along_x(Mesh* mesh);
+// Rotates the mesh so it stands on the face of its convex hull it would rest on from its present pose:
+// among the hull faces whose polygon contains the projection of `com`, the one whose outward normal is
+// closest to -z is turned to face exactly -z (a tilt of a few degrees for a model whose wheels or base
+// are not level). Returns the tilt removed (rad).
+double rest_on_stable_face(Mesh* mesh, const Eigen::Vector3d& com);
 // Uniform scale so the largest bounding-box extent equals `size` (m). Returns the scale factor.
 double scale_to_size(Mesh* mesh, double size);
 void translate(Mesh* mesh, const Eigen::Vector3d& offset);

@@ -1,0 +1,77 @@
+// Scripted grasps hold each object against gravity for 10 s with the pairs that suit it (the cube, the
+// sphere and the truck by either opposing pair alone; the duck and the bunny by the rotary pair), with
+// less than 1 mm of slip at the holding pads. Lockstep in-process, no network.
+#include <algorithm>
+#include <ostream>
+
+#include <gtest/gtest.h>
+
+#include "fg/sim/grasp.hpp"
+#include "fg/sim/hand_sim.hpp"
+
+namespace fg::sim {
+namespace {
+
+struct Case {
+  std::string object;
+  HoldPair pair;
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.object << "/" << to_string(c.pair); }
+
+class Hold : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Hold, TenSecondsWithoutSlip) {
+  SimConfig c;
+  c.object = GetParam().object;
+  c.models_dir = FG_SIM_TEST_MODELS_DIR;
+  HandSim sim(c);
+  const HoldResult r = run_hold_trial(&sim, GetParam().pair, 10.0);
+  EXPECT_FALSE(r.dropped);
+  EXPECT_FALSE(r.contact_lost);
+  EXPECT_LT(r.slip_mm, 1.0);
+  EXPECT_LT(r.displacement_mm, 1.0);
+  EXPECT_GE(r.sim_seconds, 10.0);
+  EXPECT_GE(r.contacts_end, 2);
+  EXPECT_EQ(sim.sim_warnings(), 0);
+  // The object hangs below the palm, between the fingers.
+  const auto o = sim.object_state();
+  EXPECT_LT(o.pose.position[2], -0.10);
+  EXPECT_GT(o.pose.position[2], -0.15);
+  RecordProperty("slip_um", static_cast<int>(r.slip_mm * 1000));
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (const std::string o : {"cube", "sphere", "truck", "duck", "bunny"}) {
+    for (HoldPair p : suitable_holds(o)) out.push_back({o, p});
+  }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(SuitableHolds, Hold, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return info.param.object + "_" + to_string(info.param.pair);
+                         });
+
+TEST(Hold, CubeIsHeldByEachOpposingPairAlone) {
+  const auto holds = suitable_holds("cube");
+  EXPECT_NE(std::find(holds.begin(), holds.end(), HoldPair::kRotaryPair), holds.end());
+  EXPECT_NE(std::find(holds.begin(), holds.end(), HoldPair::kPushPair), holds.end());
+}
+
+TEST(Hold, OpenHandDropsTheObjectOnceTheStandIsLowered) {
+  // The check that the hold tests can fail: without a grasp the object falls and is reported dropped.
+  SimConfig c;
+  c.object = "cube";
+  c.models_dir = FG_SIM_TEST_MODELS_DIR;
+  HandSim sim(c);
+  sim.schedule_pedestal_retraction(0.1);
+  sim.step_for(2.5);
+  EXPECT_TRUE(sim.dropped());
+  EXPECT_TRUE(sim.object_state().dropped);
+  EXPECT_EQ(sim.object_hand_contacts(), 0);
+}
+
+}  // namespace
+}  // namespace fg::sim

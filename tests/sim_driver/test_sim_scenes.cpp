@@ -1,0 +1,88 @@
+// Every scene loads with no MuJoCo error or warning, has what the driver needs, starts with its object
+// resting on the stand, and stands still (no divergence, no drift) before the hand moves.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "fg/sim/hand_sim.hpp"
+#include "fg/sim/mujoco_handlers.hpp"
+
+namespace fg::sim {
+namespace {
+
+class Scene : public ::testing::TestWithParam<std::string> {};
+
+SimConfig config_for(const std::string& object) {
+  SimConfig c;
+  c.object = object;
+  c.models_dir = FG_SIM_TEST_MODELS_DIR;
+  return c;
+}
+
+TEST_P(Scene, LoadsWithoutWarning) {
+  const int64_t before = mujoco_warning_count();
+  HandSim dut(config_for(GetParam()));
+  EXPECT_EQ(dut.load_warning(), "");
+  EXPECT_EQ(mujoco_warning_count(), before);
+  EXPECT_EQ(dut.sim_warnings(), 0);
+  const mjModel* m = dut.model();
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.001);
+  EXPECT_EQ(m->opt.cone, mjCONE_ELLIPTIC);
+  EXPECT_EQ(m->nu, 4);
+  // No finger joint sensor exists: the real hand has none.
+  EXPECT_EQ(m->nsensor, 0);
+}
+
+TEST_P(Scene, ObjectStartsOnTheStandAndStaysThere) {
+  HandSim dut(config_for(GetParam()));
+  const mjModel* m = dut.model();
+  const int ped = mj_name2id(m, mjOBJ_BODY, "pedestal");
+  ASSERT_GE(ped, 0);
+  // The stand's top (its body origin) is where the object's lowest point is.
+  EXPECT_NEAR(m->body_pos[3 * ped + 2], dut.object_lowest_z(), 5e-4);
+  const Pose start = dut.object_state().pose;
+  dut.step_for(1.0);  // hand open, no command: the object sits on its stand
+  const Pose after = dut.object_state().pose;
+  double d = 0;
+  for (int i = 0; i < 3; ++i) d += (after.position[i] - start.position[i]) * (after.position[i] - start.position[i]);
+  EXPECT_LT(std::sqrt(d), 1e-3);
+  EXPECT_FALSE(dut.dropped());
+  EXPECT_FALSE(dut.diverged());
+  EXPECT_EQ(dut.sim_warnings(), 0);
+}
+
+TEST_P(Scene, ExposesHandGeometryForTheRenderer) {
+  HandSim dut(config_for(GetParam()));
+  const auto geoms = dut.hand_geoms();
+  int fingers = 0, palm = 0;
+  for (const auto& g : geoms) {
+    EXPECT_TRUE(g.type == mjGEOM_SPHERE || g.type == mjGEOM_CAPSULE || g.type == mjGEOM_CYLINDER ||
+                g.type == mjGEOM_BOX)
+        << g.name;
+    fingers += g.group == GeomGroup::kFinger;
+    palm += g.group == GeomGroup::kPalm;
+  }
+  EXPECT_EQ(fingers, 12);  // 4 fingers x (proximal, distal, pad)
+  EXPECT_EQ(palm, 4);      // palm, two 3-4 mounts, rotating base
+  EXPECT_LE(geoms.size(), 48u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllObjects, Scene, ::testing::Values("cube", "sphere", "truck", "duck", "bunny"));
+
+TEST(SceneErrors, MissingFileAndUnknownObjectAreClearErrors) {
+  SimConfig c = config_for("cube");
+  c.object = "teapot";
+  EXPECT_THROW(HandSim{c}, SimError);
+  c = config_for("cube");
+  c.models_dir = "/nonexistent-dir";
+  try {
+    HandSim dut(c);
+    FAIL() << "expected SimError";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace fg::sim
