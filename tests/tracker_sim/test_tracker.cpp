@@ -178,3 +178,42 @@ TEST(Tracker, SimulatorAssetsTrack) {
 
 }  // namespace
 }  // namespace fg::tracker_sim
+
+namespace fg::tracker_sim {
+namespace {
+
+// Global search in benign conditions (no fingers in view): the orientation from a position prior alone.
+// (With fingers occluding it the search does not always lock: the tracker is normally started from the
+// known placement, see tracker_sim's --start.)
+TEST(Tracker, FindsTheOrientationFromAPositionPriorAlone) {
+  for (const ObjectMesh& mesh : {make_lettered_cube(0.05), make_patterned_sphere(0.03)}) {
+    const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+    SyntheticD415 camera(mesh, D415Config{}, T_H_C, 21);
+    PoseTracker dut(mesh, camera.intrinsics(), T_H_C);
+    ScriptedMotion motion(21, mesh.bounding_radius());
+    dut.initialize_search(motion.at(0).object_pose_H.translation() + Eigen::Vector3d(0.004, -0.003, 0.0));
+    RgbdFrame frame;
+    TrackResult r;
+    int k = 0;
+    auto unoccluded = [&](int i) {
+      SceneTruth t = motion.at(i);
+      t.occluders.clear();
+      return t;
+    };
+    for (; k < 70 && r.state != TrackState::kTracking; ++k) {
+      camera.capture(unoccluded(k), dut.requested_roi(), frame);
+      r = dut.update(frame);
+    }
+    ASSERT_EQ(r.state, TrackState::kTracking) << mesh.name << ": no lock after " << k << " frames";
+    for (int j = 0; j < 20; ++j, ++k) {
+      camera.capture(unoccluded(k), dut.requested_roi(), frame);
+      r = dut.update(frame);
+    }
+    const Eigen::Isometry3d gt = motion.at(k - 1).object_pose_H;
+    EXPECT_LT(1000.0 * (r.pose_H.translation() - gt.translation()).norm(), 1.5) << mesh.name;
+    EXPECT_LT(angle_deg(r.pose_H.linear(), gt.linear()), 2.0) << mesh.name;
+  }
+}
+
+}  // namespace
+}  // namespace fg::tracker_sim

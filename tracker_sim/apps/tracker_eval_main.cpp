@@ -77,6 +77,7 @@ int do_main(int argc, char** argv) {
   double azimuth = 35.0;
   double elevation = -30.0;
   bool verbose = false;
+  bool unknown_orientation = false;
   app.add_option("--object", object, "object name: cube, sphere, truck, duck, bunny");
   app.add_option("--frames", frames, "number of camera frames at 60 Hz (count)")->check(CLI::Range(1, 10000000));
   app.add_option("--seed", seed, "random seed of the motion, initial error and sensor noise");
@@ -92,6 +93,8 @@ int do_main(int argc, char** argv) {
   app.add_option("--camera-azimuth", azimuth, "camera azimuth about the hand's z axis from x (deg)");
   app.add_option("--camera-elevation", elevation, "camera elevation, negative = below the object (deg)");
   app.add_flag("--verbose", verbose, "print one line per frame");
+  app.add_flag("--unknown-orientation", unknown_orientation,
+               "start from a position prior only (search SO(3)) instead of a pose 3 mm / 5 deg off");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -132,7 +135,11 @@ int do_main(int argc, char** argv) {
   prior.linear() = Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d(nd(gen), nd(gen), nd(gen)).normalized())
                        .toRotationMatrix() *
                    prior.linear();
-  tracker.initialize(prior);
+  if (unknown_orientation) {
+    tracker.initialize_search(prior.translation());
+  } else {
+    tracker.initialize(prior);
+  }
 
   std::vector<double> err_mm;
   std::vector<double> err_deg;

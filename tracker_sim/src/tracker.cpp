@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace fg::tracker_sim {
@@ -114,6 +115,36 @@ void PoseTracker::build_hypotheses() {
       hypotheses_.push_back(Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix());
     }
   }
+  // Global search set: the 24 proper rotations mapping axes to signed axes (box-like objects rest in them),
+  // then uniformly random orientations from a fixed seed (spacing about 15 deg for 300).
+  global_hypotheses_.clear();
+  for (int perm = 0; perm < 6; ++perm) {
+    static const int p[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
+      for (int r = 0; r < 3; ++r) R(r, p[perm][r]) = (signs >> r) & 1 ? -1.0 : 1.0;
+      if (R.determinant() > 0) global_hypotheses_.push_back(R);
+    }
+  }
+  std::mt19937_64 gen(12345);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  for (int i = 0; i < cfg_.global_hypotheses; ++i) {
+    const Eigen::Quaterniond q(nd(gen), nd(gen), nd(gen), nd(gen));
+    global_hypotheses_.push_back(q.normalized().toRotationMatrix());
+  }
+}
+
+Eigen::Matrix3d PoseTracker::hypothesis_rotation(size_t index) const {
+  if (global_search_) return T_C_H_.linear() * global_hypotheses_[index % global_hypotheses_.size()];
+  return hypotheses_[index % hypotheses_.size()] * anchor_C_.linear();
+}
+
+void PoseTracker::initialize_search(const Eigen::Vector3d& prior_position_H) {
+  if (!prior_position_H.allFinite()) throw std::invalid_argument("tracker: prior position is not finite");
+  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+  prior.translation() = prior_position_H;
+  initialize(prior);
+  global_search_ = true;
 }
 
 void PoseTracker::initialize(const Eigen::Isometry3d& prior_pose_H) {
@@ -124,7 +155,10 @@ void PoseTracker::initialize(const Eigen::Isometry3d& prior_pose_H) {
   state_ = TrackState::kInitializing;
   initialized_ = true;
   have_candidate_ = false;
+  global_search_ = false;
   next_hypothesis_ = 0;
+  search_cycles_ = 0;
+  top_hypotheses_.clear();
   good_reinit_frames_ = 0;
   bad_frames_ = 0;
 }
@@ -184,8 +218,8 @@ void PoseTracker::sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& r
     for (int x = roi.x; x < roi.x + roi.width; ++x) visible += row[x] >= 0 ? 1 : 0;
   }
   if (visible == 0) return;
-  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(visible) /
-                                                                      cfg_.max_model_points))));
+  const int budget = max_points_ > 0 ? max_points_ : cfg_.max_model_points;
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(visible) / budget))));
   const Eigen::Matrix3f R = T.linear();
   const auto amb = static_cast<float>(cfg_.ambient);
   const auto dif = static_cast<float>(cfg_.diffuse);
@@ -325,7 +359,7 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
 }
 
 PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& start, int iterations, bool wide,
-                                                     const RgbdFrame& frame) {
+                                                     const RgbdFrame& frame, bool allow_colour) {
   Registration out;
   Eigen::Isometry3d T = start;
   sample_model(T, obs_roi_);
@@ -339,7 +373,7 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     st = Stats();
     const double occ = coarse ? cfg_.reinit_gate_m : cfg_.occlusion_gate_m;
     const double bg = coarse ? cfg_.reinit_gate_m : cfg_.background_gate_m;
-    accumulate(T, occ, bg, cfg_.use_colour && !coarse && it < iterations, frame, st);
+    accumulate(T, occ, bg, allow_colour && cfg_.use_colour && !coarse && it < iterations, frame, st);
     // Exposure: observed grey = gain * predicted + bias over the depth inliers.
     if (st.sw > 20) {
       for (int c = 0; c < 3; ++c) {
@@ -427,6 +461,35 @@ TrackResult PoseTracker::make_result(const Registration& r, bool accepted) const
   return res;
 }
 
+PoseTracker::Registration PoseTracker::search_global(const RgbdFrame& frame) {
+  // Score a slice of the orientation set: a cheap depth-only fit (few samples and iterations) settles each
+  // on the shape, then the quality's colour agreement tells which face is which; keep the best few and
+  // refine them with the full registration after each sweep.
+  Registration refined;
+  max_points_ = cfg_.search_model_points;
+  for (int k = 0; k < cfg_.global_scores_per_frame; ++k) {
+    Eigen::Isometry3d start = anchor_C_;
+    start.linear() = hypothesis_rotation(next_hypothesis_);
+    const Registration r = register_pose(start, 6, true, frame, /*allow_colour=*/false);
+    top_hypotheses_.emplace_back(r.quality, r.T_C_O);
+    std::sort(top_hypotheses_.begin(), top_hypotheses_.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (static_cast<int>(top_hypotheses_.size()) > cfg_.global_keep) top_hypotheses_.resize(static_cast<size_t>(cfg_.global_keep));
+    if (++next_hypothesis_ >= global_hypotheses_.size()) {
+      next_hypothesis_ = 0;
+      max_points_ = 0;
+      for (const auto& h : top_hypotheses_) {
+        const Registration r2 = register_pose(h.second, cfg_.reinit_iterations, true, frame);
+        if (r2.quality > refined.quality || refined.n_samples == 0) refined = r2;
+      }
+      top_hypotheses_.clear();
+      break;
+    }
+  }
+  max_points_ = 0;
+  return refined;
+}
+
 TrackResult PoseTracker::update(const RgbdFrame& frame) {
   if (!initialized_) throw std::logic_error("tracker: update() before initialize()");
   if (frame.depth_mm.rows != cam_.height || frame.depth_mm.cols != cam_.width || frame.colour.size() != frame.depth_mm.size())
@@ -463,6 +526,8 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
       anchor_C_ = estimate_C_;
       have_candidate_ = false;
       next_hypothesis_ = 0;
+      search_cycles_ = 0;
+      global_search_ = false;
       good_reinit_frames_ = 0;
     }
     return make_result(r, false);
@@ -477,17 +542,33 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
     have_best = true;
   }
   const Eigen::Vector3d centre = anchor_C_.translation();
-  for (int k = 0; k < cfg_.reinit_hypotheses_per_frame; ++k) {
+  if (global_search_) {
+    const Registration r = search_global(frame);
+    if (r.n_samples > 0 && (!have_best || r.quality > best.quality)) {
+      best = r;
+      have_best = true;
+    }
+  }
+  for (int k = 0; k < (global_search_ ? 0 : cfg_.reinit_hypotheses_per_frame); ++k) {
     Eigen::Isometry3d start = anchor_C_;
-    start.linear() = hypotheses_[next_hypothesis_] * anchor_C_.linear();
+    start.linear() = hypothesis_rotation(next_hypothesis_);
     start.translation() = centre;
-    next_hypothesis_ = (next_hypothesis_ + 1) % hypotheses_.size();
+    const size_t count = global_search_ ? global_hypotheses_.size() : hypotheses_.size();
+    if (++next_hypothesis_ >= count) {
+      next_hypothesis_ = 0;
+      // Two unsuccessful sweeps around the last estimate: widen to the global set.
+      if (++search_cycles_ >= 2 && !global_search_) {
+        global_search_ = true;
+        top_hypotheses_.clear();
+      }
+    }
     const Registration r = register_pose(start, cfg_.reinit_iterations, true, frame);
     if (!have_best || r.quality > best.quality) {
       best = r;
       have_best = true;
     }
   }
+  if (!have_best) return make_result(Registration{}, false);
   candidate_C_ = best.T_C_O;
   have_candidate_ = true;
   good_reinit_frames_ = best.quality >= cfg_.reinit_quality && best.n_inliers >= cfg_.min_inliers
@@ -495,6 +576,7 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
                             : 0;
   if (good_reinit_frames_ >= cfg_.reinit_good_frames) {
     state_ = TrackState::kTracking;
+    global_search_ = false;
     estimate_C_ = best.T_C_O;
     velocity_C_ = Eigen::Isometry3d::Identity();
     bad_frames_ = 0;

@@ -32,6 +32,10 @@ struct TrackerConfig {
   int iterations = 6;                // Gauss-Newton iterations per tracking frame
   int reinit_iterations = 14;        // per re-initialisation hypothesis
   int reinit_hypotheses_per_frame = 6;
+  int global_hypotheses = 300;       // random orientations (plus the 24 cube rotations) of the global search
+  int global_scores_per_frame = 10;  // orientations scored per frame (depth-only fit, then colour agreement)
+  int global_keep = 3;               // best scored orientations refined after each sweep
+  int search_model_points = 300;     // sample budget while scoring
   double occlusion_gate_m = 0.004;   // observed this much in front of the model: an occluder
   double background_gate_m = 0.012;  // observed this much behind the model: not the object
   double reinit_gate_m = 0.03;       // wider gates for the first re-initialisation iterations
@@ -76,6 +80,9 @@ class PoseTracker {
   // Starts (or restarts) from a prior pose of the object in H (e.g. the nominal grasp): the first frames run the
   // re-initialisation search around it. Throws std::invalid_argument on a non-rigid pose.
   void initialize(const Eigen::Isometry3d& prior_pose_H);
+  // Starts with only a position prior (e.g. where the object is put into the hand): the search then tries
+  // orientations covering SO(3) (the 24 rotations of a cube, each at three yaws) until one fits.
+  void initialize_search(const Eigen::Vector3d& prior_position_H);
 
   // Pixels the tracker wants read out from the next frame (around its prediction; the whole image while
   // searching or before initialisation).
@@ -108,10 +115,13 @@ class PoseTracker {
 
   void prepare_observation(const RgbdFrame& frame);
   void sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& read_roi);
-  Registration register_pose(const Eigen::Isometry3d& T_C_O_start, int iterations, bool wide, const RgbdFrame& frame);
+  Registration register_pose(const Eigen::Isometry3d& T_C_O_start, int iterations, bool wide, const RgbdFrame& frame,
+                             bool allow_colour = true);
+  Registration search_global(const RgbdFrame& frame);
   void accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, double bg_gate, bool use_colour,
                   const RgbdFrame& frame, Stats& st) const;
   void build_hypotheses();
+  [[nodiscard]] Eigen::Matrix3d hypothesis_rotation(size_t index) const;
   TrackResult make_result(const Registration& r, bool accepted) const;
 
   ObjectMesh mesh_;
@@ -130,8 +140,13 @@ class PoseTracker {
   Eigen::Isometry3d anchor_C_ = Eigen::Isometry3d::Identity();     // re-initialisation centre
   Eigen::Isometry3d candidate_C_ = Eigen::Isometry3d::Identity();  // best hypothesis so far
   bool have_candidate_ = false;
-  std::vector<Eigen::Matrix3d> hypotheses_;
+  std::vector<Eigen::Matrix3d> hypotheses_;         // local: relative to the anchor's orientation
+  std::vector<Eigen::Matrix3d> global_hypotheses_;  // absolute orientations in H
+  bool global_search_ = false;
   size_t next_hypothesis_ = 0;
+  int search_cycles_ = 0;
+  std::vector<std::pair<double, Eigen::Isometry3d>> top_hypotheses_;  // global search: best scored so far
+  int max_points_ = 0;  // sample budget of the current registration
 
   std::vector<Eigen::Vector3f> roi_vertices_;  // vertices whose projection bounds the read-out region
   ZBuffer zbuf_;
