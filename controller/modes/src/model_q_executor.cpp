@@ -34,7 +34,7 @@ ModelQExecutor::ModelQExecutor(const ObjectModel& object, const GaitConfig& conf
     : object_(object), cfg_(config), axle_z_(config.axle_z), axle_light_z_(config.axle_z_light) {
   pinch_drag_[0] = cfg_.pinch_drag;
   pinch_drag_[1] = cfg_.pinch_drag_light;
-  roll_bias_ = cfg_.roll_bias;
+  swing_gain_ = cfg_.swing_gain;
   for (int i = 0; i < kNumMotors; ++i) cmd_.torque_enable[i] = true;
   set_pair(cfg_.pair_open, cfg_.pair_current, cfg_.pair_speed);
   set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, cfg_.finger_open_speed);
@@ -295,6 +295,24 @@ double ModelQExecutor::yaw_residual() const {
   return a - p * std::round(a / p);
 }
 
+double ModelQExecutor::roll_residual() const {
+  if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
+  // The body axis nearest the hand's y-z plane: its angle about x, modulo the face period.
+  const Eigen::Matrix3d R = orientation().toRotationMatrix();
+  int best = 0;
+  double best_h = -1.0;
+  for (int c = 0; c < 3; ++c) {
+    const double h = std::hypot(R(1, c), R(2, c));
+    if (h > best_h) {
+      best_h = h;
+      best = c;
+    }
+  }
+  const double a = std::atan2(R(2, best), R(1, best));
+  const double p = object_.yaw_period;
+  return a - p * std::round(a / p);
+}
+
 void ModelQExecutor::checkpoint() {
   if (!have_pose()) return;
   const Eigen::Quaterniond q = orientation();
@@ -385,6 +403,12 @@ void ModelQExecutor::plan_close_fingers(double squeeze) {
 }
 
 void ModelQExecutor::plan_open_pair() {
+  if (plan_grasp_ == GraspState::kBoth && object_.yaw_period > 0.0) {
+    // 3-4's moderate-friction pads, touching well above the centre of mass, cannot hold a cube tilted
+    // about x: near 45 deg they wedge it down and out. While 1-2 still pinch (the axle is free in
+    // torsion) 3-4 turn it square with their differential, by feedback on the measured tilt.
+    plan_square_in_grip();
+  }
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
   Phase ph;
   ph.name = "1-2 open";
@@ -404,7 +428,8 @@ void ModelQExecutor::plan_close_pair(double current) {
   ph.name = current < cfg_.pair_current ? "1-2 pinch light" : "1-2 pinch";
   ph.min_s = 0.25;
   ph.max_s = 1.5;
-  const bool from_fingers = plan_grasp_ == GraspState::kFingers;
+  const bool from_fingers = plan_grasp_ == GraspState::kFingers || pair_loose_planned_;
+  pair_loose_planned_ = false;
   plan_grasp_ = plan_grasp_ == GraspState::kFingers ? GraspState::kBoth
                 : plan_grasp_ == GraspState::kOpen  ? GraspState::kPair
                                                     : plan_grasp_;
@@ -429,6 +454,59 @@ void ModelQExecutor::plan_close_pair(double current) {
                                               : grasp_;
       return true;
     }
+    return false;
+  };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_loosen_pair(double current) {
+  pair_loose_planned_ = true;
+  Phase ph;
+  ph.name = "1-2 loosen";
+  ph.min_s = 0.15;
+  ph.max_s = 0.15;
+  ph.enter = [this, current] { set_pair(cfg_.pair_close_goal, current, cfg_.pair_speed); };
+  ph.tick = [] { return true; };
+  phases_.push_back(std::move(ph));
+}
+
+void ModelQExecutor::plan_square_in_grip() {
+  auto goal = std::make_shared<double>(0.0);
+  auto ok_since = std::make_shared<int64_t>(-1);
+  Phase ph;
+  ph.name = "3-4 square the tilt";
+  ph.max_s = cfg_.square_timeout_s + 1.0;
+  ph.enter = [this, goal, ok_since] {
+    *ok_since = -1;
+    servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
+    servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
+    const double r = roll_residual();
+    // Nearest square, or the one ahead in the running roll's direction when close to the middle.
+    (void)r;
+    *goal = 0.0;  // the nearest square (roll landings keep clear of the middle, see plan_roll_cycle)
+  };
+  ph.tick = [this, goal, ok_since] {
+    if (!have_pose()) return false;
+    double r = roll_residual();
+    if (std::abs(*goal) > 0.0 && std::copysign(1.0, r) != std::copysign(1.0, *goal) && std::abs(r) > 0.3) {
+      r += std::copysign(object_.yaw_period, *goal);  // wrapped past the middle: same branch
+    }
+    const double e = *goal - r;
+    if (1e-6 * static_cast<double>(now_ - phase_start_) >= cfg_.square_timeout_s) {
+      if (std::abs(e) < cfg_.square_accept) return true;
+      // 1-2 must not let go of a cube 3-4 cannot hold: stop, holding with both pairs.
+      fail(fmt("3-4 could not square the cube's tilt (%.1f deg left)", e * 180 / M_PI));
+      return false;
+    }
+    if (std::abs(e) < cfg_.square_tol) {
+      if (*ok_since < 0) *ok_since = now_;
+      return 1e-6 * static_cast<double>(now_ - *ok_since) > 0.1;
+    }
+    *ok_since = -1;
+    const double lim = cfg_.servo_rate * dt_;
+    servo_d_ += std::clamp(cfg_.square_gain * e * dt_, -lim, lim);
+    servo_d_ = std::clamp(servo_d_, -0.3, 0.3);
+    set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
     return false;
   };
   phases_.push_back(std::move(ph));
@@ -503,6 +581,7 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
   ph.max_s = cfg_.servo_timeout_s;
   ph.enter = [this] {
     servo_ok_since_ = -1;
+    servo_start_com_ = com();
     servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
   };
@@ -513,7 +592,24 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
     const double ey = t.x() - c.y();
     const double ez = t.y() - c.z();
     const double lim = cfg_.servo_rate * dt_;
-    servo_s_ += std::clamp(cfg_.servo_gain_z * ez * dt_, -lim, lim);
+    // Lowering below where 3-4 took the object means letting it slip down their pads (Coulomb
+    // friction: once the grip passes the friction limit the slip runs away). s falls slowly while the
+    // object is still, is held while it slides, and is bumped up to catch it when it slides fast.
+    const double vz = history_.com_velocity(cfg_.slip_velocity_span_s * 1e6).z();
+    double ds = std::clamp(cfg_.servo_gain_z * ez * dt_, -cfg_.servo_down_rate * dt_, lim);
+    if (ez < 0.0) {
+      if (vz < -cfg_.slip_catch_speed) {
+        if (now_ - last_catch_ > static_cast<int64_t>(cfg_.slip_catch_interval_s * 1e6)) {
+          ds = cfg_.slip_catch_step;
+          last_catch_ = now_;
+        } else {
+          ds = 0.0;
+        }
+      } else if (vz < -cfg_.slip_speed) {
+        ds = 0.0;
+      }
+    }
+    servo_s_ += ds;
     servo_d_ += std::clamp(-cfg_.servo_gain_y * ey * dt_, -lim, lim);
     servo_s_ = std::max(servo_s_, fingers_contact_mean_ - cfg_.servo_min_below_contact);
     servo_s_ = std::min(servo_s_, cfg_.finger_max);
@@ -591,15 +687,42 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   cycle_q0_ = orientation();
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
+  // The axle must lie along x: 3-4 hold while the palm turns back.
   if (std::abs(palm()) > cfg_.palm_tol) plan_palm([] { return 0.0; }, "roll: palm to zero");
   auto aim = [this] {
     const double done = twist_angle(orientation() * cycle_q0_.inverse(), Eigen::Vector3d::UnitX());
     double a = std::clamp(cycle_target_ - done, -1.9, 1.9);
+    if (object_.yaw_period > 0.0 && std::abs(a) > 1e-3) {
+      // Keep the landing within landing_band of a square: beyond it no grip squares the cube again.
+      // A landing past the band in the step's direction goes on to the next square's band.
+      const double p = object_.yaw_period;
+      const double now_res = roll_residual();
+      const double land = now_res + a;                          // relative to the current square
+      const double k = std::round(land / p);                    // nearest square to the request
+      double res = land - k * p;
+      const double b = cfg_.landing_band;
+      if (std::abs(res) > b) {
+        // Candidates: the edge of square k's band on the landing's side, or the facing edge of the
+        // neighbouring square's band; the nearer one, unless it makes no progress in the step's direction.
+        const double sg = std::copysign(1.0, res), dir = std::copysign(1.0, a);
+        const double c1 = k * p + sg * b, c2 = (k + sg) * p - sg * b;
+        double c = std::abs(c1 - land) <= std::abs(c2 - land) ? c1 : c2;
+        if ((c - now_res) * dir < 0.25 * std::abs(a)) c = (c == c1) ? c2 : c1;
+        a = c - now_res;
+      }
+    }
     swing_aim_ = a;
-    if (std::abs(a) > 1e-3) a += std::copysign(roll_bias_, a);
-    // Centre of mass at angle a (about +x) before straight below the axle: it falls through a.
-    return Eigen::Vector2d(-cfg_.swing_radius * std::sin(a),
-                           axle_light_z_ - cfg_.swing_radius * std::cos(a) - pinch_drag_[1]);
+    // The centre of mass goes to distance rho from the axle at angle a' (about +x) before straight
+    // below it, then falls through a'. rho is what needs no lowering (3-4 can lift, not lower, the
+    // object): the depth the object already hangs at, up to swing_radius. Swings land a little short
+    // of their aim (friction on the axle, 3-4's release), by a ratio learned from each swing.
+    const double depth = std::max(0.002, axle_light_z_ - (servo_start_com_.z() + pinch_drag_[1]));
+    const double aa = std::clamp(a / swing_gain_, -2.0, 2.0);
+    const double c = std::cos(aa);
+    const double rho = c > 0.05 ? std::clamp(depth / c, cfg_.swing_radius_min, cfg_.swing_radius) : cfg_.swing_radius;
+    swing_asked_ = aa;
+    swing_rho_ = rho;
+    return Eigen::Vector2d(-rho * std::sin(aa), axle_light_z_ - rho * std::cos(aa) - pinch_drag_[1]);
   };
   plan_servo(aim, "roll: place off the axle", cfg_.servo_tol);
   plan_close_pair(cfg_.pair_swing_current);
@@ -621,12 +744,14 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     repinch_z0_ = com().z();
     // The swing is a rotation about the pinch axle: its fixed point in the y-z plane is the axle.
     const double d = twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX());
-    if (std::abs(swing_aim_) > 0.05) {
-      // Shortfall of this swing along its aim (the bias that was added is part of what was asked).
-      const double asked = swing_aim_ + std::copysign(roll_bias_, swing_aim_);
-      const double short_by = std::copysign(1.0, swing_aim_) * (asked - d);
-      roll_bias_ += cfg_.roll_bias_learn_rate * (std::clamp(short_by, 0.0, cfg_.roll_bias_max) - roll_bias_);
-      if (trace_) trace(fmt("swing aimed %.1f deg (+bias), got %.1f: bias -> %.1f deg", swing_aim_ * 180 / M_PI, d * 180 / M_PI, roll_bias_ * 180 / M_PI));
+    if (std::abs(swing_asked_) > 0.17) {
+      const double ratio = std::clamp(d / swing_asked_, 0.6, 1.3);
+      swing_gain_ += cfg_.swing_gain_learn_rate * (ratio - swing_gain_);
+      swing_gain_ = std::clamp(swing_gain_, 0.7, 1.2);
+      if (trace_) {
+        trace(fmt("swing asked %.1f deg (aim %.1f, rho %.1f mm), got %.1f: gain -> %.2f", swing_asked_ * 180 / M_PI,
+                  swing_aim_ * 180 / M_PI, swing_rho_ * 1e3, d * 180 / M_PI, swing_gain_));
+      }
     }
     if (std::abs(d) > 0.35) {
       Eigen::Matrix2d R;
@@ -668,6 +793,7 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
 
 bool ModelQExecutor::plan_next() {
   plan_grasp_ = grasp_;
+  pair_loose_planned_ = false;
   switch (job_) {
     case Job::kNone:
       return false;

@@ -42,6 +42,26 @@ const PoseSample* PoseHistory::sample_before(int64_t utime) const {
   return nullptr;
 }
 
+Eigen::Vector3d PoseHistory::com_velocity(int64_t span_us) const {
+  if (samples_.size() < 3) return Eigen::Vector3d::Zero();
+  const int64_t t_end = samples_.back().utime;
+  double st = 0.0, stt = 0.0;
+  Eigen::Vector3d sp = Eigen::Vector3d::Zero(), stp = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (auto it = samples_.rbegin(); it != samples_.rend() && t_end - it->utime <= span_us; ++it) {
+    const double t = 1e-6 * static_cast<double>(it->utime - t_end);
+    st += t;
+    stt += t * t;
+    sp += it->com;
+    stp += t * it->com;
+    ++n;
+  }
+  if (n < 3) return Eigen::Vector3d::Zero();
+  const double den = n * stt - st * st;
+  if (den <= 1e-12) return Eigen::Vector3d::Zero();
+  return (n * stp - st * sp) / den;
+}
+
 std::size_t PoseHistory::count_since(int64_t utime) const {
   std::size_t n = 0;
   for (auto it = samples_.rbegin(); it != samples_.rend() && it->utime >= utime; ++it) ++n;

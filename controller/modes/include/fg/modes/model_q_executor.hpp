@@ -49,6 +49,14 @@ struct GaitConfig {
   double pair_current = 0.78;        // full pinch (about 100 N of differential tension)
   double pair_swing_current = 0.25;  // light pinch while the object swings on the axle
   double pair_release_current = 0.40;  // pinch while 3-4 let go (lowered to the swing current after)
+  double pair_slide_current = 0.15;  // loose pinch: free in torsion, still carrying the object's weight
+  // Squaring a tilted cube in 3-4's grip before 1-2 let go (3-4 differential, 1-2 still pinching).
+  double square_gain = 0.4;          // rad of 3-4 half-difference per (rad of tilt error * s)
+  double square_tol = 0.07;          // rad
+  double landing_band = 0.38;        // rad (22 deg): roll landings stay this close to a square (3-4
+                                     // square a tilt of up to about 30 deg reliably; swings land +-6 deg)
+  double square_timeout_s = 2.0;
+  double square_accept = 0.21;       // rad left at the timeout that is still safe to let go with
   double pair_speed = 3.0;
   double pair_open_s = 0.35;         // time for the opened fingers to clear the object
   // Fingers 3-4 (motors 1, 2), rad of spool / A / rad/s.
@@ -70,11 +78,17 @@ struct GaitConfig {
   double servo_gain_z = 60.0;            // rad of s per (m of z error * s)
   double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
   double servo_rate = 0.8;               // rad/s cap on s and d rates
+  double servo_down_rate = 0.04;         // rad/s cap on a falling s (slip-controlled lowering)
+  double slip_velocity_span_s = 0.20;    // window of the centre-of-mass velocity estimate
+  double slip_speed = 0.003;             // m/s down: creeping down the pads, stop loosening
+  double slip_catch_speed = 0.012;       // m/s down: sliding too fast, tighten a little
+  double slip_catch_step = 0.015;        // rad of s added to catch
+  double slip_catch_interval_s = 0.15;
   double servo_tol = 0.0006;             // m, on the mean of servo_check_window frames
   int servo_check_window = 8;
   double servo_hold_s = 0.12;
   double servo_timeout_s = 2.5;
-  double servo_min_below_contact = 0.04;  // s never goes below contact - this (grip kept)
+  double servo_min_below_contact = 0.10;  // s never goes below contact - this (grip kept)
   // Geometry (hand frame), m.
   // The pads sit lower under a light pinch (the distal links curl less): one axle height per pinch.
   double axle_z = -0.1234;               // default axle height, full pinch, 50 mm wide object
@@ -88,10 +102,9 @@ struct GaitConfig {
   double swing_radius = 0.009;           // centre of mass off the axle before a swing
   // Roll.
   double roll_max_step = 1.66;           // rad (95 deg) per swing
-  double roll_bias = 0.10;               // rad added to each swing's aim at first (swings stop short on
-                                         // friction); then learned from each swing's shortfall
-  double roll_bias_learn_rate = 0.4;
-  double roll_bias_max = 0.35;
+  double swing_gain = 0.93;              // landed / asked swing angle, first guess (learned)
+  double swing_gain_learn_rate = 0.3;
+  double swing_radius_min = 0.003;       // m: closest the centre of mass is put to the axle
   double swing_timeout_s = 2.5;
   // Rest detection from the pose estimates.
   double rest_angular_speed = 0.30;      // rad/s
@@ -134,7 +147,7 @@ class ModelQExecutor : public ModeExecutor {
   double axle_z(bool light = false) const { return light ? axle_light_z_ : axle_z_; }
   double pinch_drag(bool light) const { return pinch_drag_[light ? 1 : 0]; }
   int64_t swings() const { return swings_; }
-  double roll_bias() const { return roll_bias_; }
+  double swing_gain() const { return swing_gain_; }
   const InputRejects& rejects() const { return rejects_; }
   const GaitConfig& config() const { return cfg_; }
   const ObjectModel& object() const { return object_; }
@@ -168,6 +181,8 @@ class ModelQExecutor : public ModeExecutor {
   void plan_close_fingers(double squeeze);
   void plan_open_pair();
   void plan_close_pair(double current);
+  void plan_loosen_pair(double current);
+  void plan_square_in_grip();
   void plan_open_fingers(double speed);
   // Coordinated release onto the 1-2 pinch: the 3-4 tendon sum falls, their difference is kept (the
   // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
@@ -184,6 +199,7 @@ class ModelQExecutor : public ModeExecutor {
   Eigen::Quaterniond orientation() const;      // windowed mean
   bool have_pose() const { return !history_.empty(); }
   double yaw_residual() const;                 // object yaw modulo its period, rad
+  double roll_residual() const;                // object tilt about x modulo its period, rad
   void checkpoint();                           // accumulate measured progress since the last call
   double palm() const { return motors_.position[3]; }
   Eigen::Vector2d settle_target() const;
@@ -229,6 +245,7 @@ class ModelQExecutor : public ModeExecutor {
   int64_t contact_time_ = 0;
   double servo_s_ = 0.0, servo_d_ = 0.0;
   int64_t servo_ok_since_ = -1;
+  int64_t last_catch_ = 0;
   Eigen::Vector2d servo_err_ = Eigen::Vector2d::Zero();
   double fingers_contact_mean_ = 0.0;
   // Swing bookkeeping (for the axle estimate).
@@ -236,12 +253,17 @@ class ModelQExecutor : public ModeExecutor {
   Eigen::Quaterniond swing_q0_ = Eigen::Quaterniond::Identity();
   double cycle_target_ = 0.0;
   double swing_aim_ = 0.0;       // aim (without bias) when the light pinch closed
-  double roll_bias_ = 0.0;       // learned swing shortfall, rad
+  double swing_asked_ = 0.0;     // aim including the friction allowance
+  double swing_rho_ = 0.0;       // distance of the centre of mass from the axle at the pinch, m
+  double swing_gain_ = 1.0;      // learned landed / asked ratio
+  Eigen::Vector3d servo_start_com_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond cycle_q0_ = Eigen::Quaterniond::Identity();
 
   // Hand state.
   GraspState grasp_ = GraspState::kOpen;
   GraspState plan_grasp_ = GraspState::kOpen;  // grasp state after the phases planned so far
+  bool pair_loose_planned_ = false;
+  bool loosen_needed_ = false;
   bool settled_ = false;
   double axle_z_ = 0.0;
   double axle_light_z_ = 0.0;

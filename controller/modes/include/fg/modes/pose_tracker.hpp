@@ -36,6 +36,9 @@ class PoseHistory {
   double angular_speed(int64_t span_us) const;
   double linear_speed(int64_t span_us) const;
   int64_t newest_utime() const { return samples_.empty() ? 0 : samples_.back().utime; }
+  // Centre-of-mass velocity (m/s) by a least-squares line through the samples of the newest `span_us`
+  // (at least 3 samples; zero otherwise).
+  Eigen::Vector3d com_velocity(int64_t span_us) const;
   // Number of samples captured at or after `utime`.
   std::size_t count_since(int64_t utime) const;
 
