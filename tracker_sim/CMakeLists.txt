@@ -40,3 +40,16 @@ target_compile_definitions(tracker_eval PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACK
 if(TARGET fg_assets)
   add_dependencies(tracker_eval fg_assets)
 endif()
+
+# The LCM side: truth conversion and the per-frame node (library), and the thin process main.
+if(TARGET fg::common AND TARGET fg::lcmtypes)
+  add_library(fg_tracker_node STATIC src/truth_input.cpp src/tracker_node.cpp)
+  target_include_directories(fg_tracker_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(fg_tracker_node PUBLIC fg_tracker fg::common fg::lcmtypes)
+  add_executable(tracker_sim apps/tracker_sim_main.cpp)
+  target_link_libraries(tracker_sim PRIVATE fg_tracker_node CLI11::CLI11)
+  target_compile_definitions(tracker_sim PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")
+  if(TARGET fg_assets)
+    add_dependencies(tracker_sim fg_assets)
+  endif()
+endif()

@@ -12,3 +12,10 @@ if(TARGET fg_assets)
   add_dependencies(test_tracker_sim fg_assets)
 endif()
 gtest_discover_tests(test_tracker_sim PROPERTIES LABELS tracker_sim TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+
+# The process logic and the process itself (need the foundation's common library and message types).
+if(TARGET fg_tracker_node)
+  add_executable(test_tracker_sim_node test_node.cpp)
+  target_link_libraries(test_tracker_sim_node PRIVATE fg_tracker_node GTest::gtest_main)
+  gtest_discover_tests(test_tracker_sim_node PROPERTIES LABELS tracker_sim TIMEOUT 60 DISCOVERY_TIMEOUT 30)
+endif()

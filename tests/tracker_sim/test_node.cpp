@@ -1,0 +1,105 @@
+// The process logic without transport: truth messages in, valid object_pose_t out with capture time, latency
+// and state; bad truth (wrong object, NaN, off camera, stale) rejected and counted.
+#include "fg/common/validate.hpp"
+#include "fg/tracker_sim/eval_scene.hpp"
+#include "fg/tracker_sim/tracker_node.hpp"
+#include "truth_message.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace fg::tracker_sim {
+namespace {
+
+using testing::truth_message;
+
+NodeConfig config_for(const ScriptedMotion& motion) {
+  NodeConfig cfg;
+  cfg.object = "cube";
+  cfg.latency_ms = 35.0;
+  Eigen::Isometry3d prior = motion.at(0).object_pose_H;
+  prior.translation() += Eigen::Vector3d(0.002, 0.001, -0.002);
+  cfg.prior_pose_H = prior;
+  return cfg;
+}
+
+TEST(TrackerNode, PublishesValidPosesWithLatency) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const ScriptedMotion motion(2, cube.bounding_radius());
+  TrackerNode dut(cube, config_for(motion));
+  int tracked = 0;
+  for (int k = 0; k < 90; ++k) {
+    const int64_t t = k * 1000000 / 60;
+    const fglcm::sim_truth_t truth = truth_message(motion.at(k), "cube", t - 2000, k);
+    const auto pose = dut.on_frame(t, &truth);
+    ASSERT_TRUE(pose.has_value()) << dut.last_error();
+    std::string why;
+    ASSERT_TRUE(fg::validate(*pose, &why)) << why;
+    EXPECT_EQ(pose->capture_utime, t - 2000);
+    EXPECT_EQ(pose->utime - pose->capture_utime, 35000);
+    EXPECT_EQ(pose->frame_seq, k);
+    if (pose->tracking_state == fglcm::object_pose_t::STATE_TRACKING) {
+      ++tracked;
+      const Eigen::Vector3d p(pose->position[0], pose->position[1], pose->position[2]);
+      EXPECT_LT((p - motion.at(k).object_pose_H.translation()).norm(), 0.002);
+      EXPECT_GT(pose->quality, 0.5);
+      EXPECT_GT(pose->n_inliers, 100);
+    }
+  }
+  EXPECT_GT(tracked, 80);
+  const auto preview = dut.make_preview();
+  ASSERT_TRUE(preview.has_value());
+  std::string why;
+  EXPECT_TRUE(fg::validate(*preview, &why)) << why;
+  int object_depth = 0;
+  for (int y = 0; y < fglcm::camera_preview_t::HEIGHT; ++y)
+    for (int x = 0; x < fglcm::camera_preview_t::WIDTH; ++x)
+      object_depth += (preview->depth_mm[y][x] > 300 && preview->depth_mm[y][x] < 500) ? 1 : 0;
+  EXPECT_GT(object_depth, 100);  // the hand and the object appear in the preview's depth
+}
+
+TEST(TrackerNode, RejectsAndCountsBadTruth) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const ScriptedMotion motion(2, cube.bounding_radius());
+  TrackerNode dut(cube, config_for(motion));
+  const int64_t t = 1000000;
+  EXPECT_FALSE(dut.on_frame(t, nullptr).has_value());
+  EXPECT_EQ(dut.counts().truth_stale, 1);
+
+  fglcm::sim_truth_t wrong = truth_message(motion.at(0), "duck", t, 0);
+  EXPECT_FALSE(dut.on_frame(t, &wrong).has_value());
+  EXPECT_NE(dut.last_error().find("object 'duck'"), std::string::npos) << dut.last_error();
+
+  fglcm::sim_truth_t nan = truth_message(motion.at(0), "cube", t, 0);
+  nan.object_position[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(dut.on_frame(t, &nan).has_value());
+  EXPECT_NE(dut.last_error().find("non-finite"), std::string::npos) << dut.last_error();
+
+  SceneTruth away = motion.at(0);
+  away.object_pose_H.translation() = Eigen::Vector3d(0.0, 0.0, 1.5);
+  fglcm::sim_truth_t off = truth_message(away, "cube", t, 0);
+  EXPECT_FALSE(dut.on_frame(t, &off).has_value());
+  EXPECT_NE(dut.last_error().find("off camera"), std::string::npos) << dut.last_error();
+
+  fglcm::sim_truth_t big = truth_message(motion.at(0), "cube", t, 0);
+  big.geom_size[1][0] = 5.0;
+  EXPECT_FALSE(dut.on_frame(t, &big).has_value());
+  EXPECT_EQ(dut.counts().truth_rejected, 4);
+
+  fglcm::sim_truth_t old = truth_message(motion.at(0), "cube", t - 200000, 0);
+  EXPECT_FALSE(dut.on_frame(t, &old).has_value());
+  EXPECT_EQ(dut.counts().truth_stale, 2);
+  EXPECT_NE(dut.last_error().find("old"), std::string::npos);
+
+  // Unsupported geom types (a mesh geom) are left out and counted, the frame still taken.
+  fglcm::sim_truth_t mesh_geom = truth_message(motion.at(0), "cube", t, 0);
+  mesh_geom.geom_type[2] = 7;
+  EXPECT_TRUE(dut.on_frame(t, &mesh_geom).has_value());
+  EXPECT_EQ(dut.counts().skipped_geoms, 1);
+  EXPECT_EQ(dut.counts().frames, 1);
+}
+
+}  // namespace
+}  // namespace fg::tracker_sim

@@ -1,0 +1,196 @@
+// tracker_sim: the simulated RealSense D415 and 6D pose tracker.
+//
+// Subscribes SIM_TRUTH only to render the synthetic camera; estimates the object's pose from the rendered
+// images alone and publishes OBJECT_POSE at 60 Hz (capture time = the rendered simulated time, publish time =
+// capture + pipeline latency), CAMERA_PREVIEW at --preview-hz, HEALTH. Writes sample PNG frames (colour |
+// depth) with --frames-dir. Runs in real time or as a lockstep participant (--clock sim).
+//
+// Exit codes: 0 stopped by a signal or the lockstep master's end, 2 bad flags or a missing/unusable mesh,
+// 3 the bus could not be opened, 1 any other failure.
+#include "fg/common/bus.hpp"
+#include "fg/common/channels.hpp"
+#include "fg/common/clock.hpp"
+#include "fg/common/cube_faces.hpp"
+#include "fg/common/health.hpp"
+#include "fg/common/log.hpp"
+#include "fg/common/safe_subscriber.hpp"
+#include "fg/common/shutdown.hpp"
+#include "fg/tracker_sim/objects.hpp"
+#include "fg/tracker_sim/tracker_node.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace fg;
+
+// Health codes of tracker_sim (docs/ARCHITECTURE.md "Faults").
+constexpr int32_t kCodeNoTruth = 1;       // no or stale simulator truth: no frames
+constexpr int32_t kCodeTruthRejected = 2;  // truth could not be rendered (wrong object, off camera, bad values)
+constexpr int32_t kCodeLost = 3;          // track lost, re-initialising
+constexpr int32_t kCodeSearching = 4;     // initial search for the object
+
+std::vector<double> parse_numbers(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(std::stod(item));
+  return out;
+}
+
+int do_main(int argc, char** argv) {
+  log::set_process_name("tracker_sim");
+  std::string lcm_url;
+  std::string clock = "real";
+  std::string asset_dir = FG_TRACKER_ASSET_DIR;
+  std::string start;
+  std::string prior_position = "0,0,-0.13";
+  double rate_hz = channels::kTrackerRateHz;
+  double preview_hz = channels::kPreviewRateHz;
+  tracker_sim::NodeConfig cfg;
+  int64_t seed = 1;
+  CLI::App app{"Synthetic D415 camera and render-and-compare 6D pose tracker"};
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default $LCM_DEFAULT_URL or udpm ttl=0)");
+  app.add_option("--clock", clock, "real | sim (lockstep participant)")->check(CLI::IsMember({"real", "sim"}));
+  app.add_option("--object", cfg.object, "object name: cube, sphere, truck, duck, bunny");
+  app.add_option("--seed", seed, "sensor-noise seed");
+  app.add_option("--asset-dir", asset_dir, "directory of the simulator's generated object assets");
+  app.add_option("--start", start,
+                 "known initial orientation: face A-F (cube convention) or w,x,y,z; empty = search SO(3)");
+  app.add_option("--prior-position", prior_position, "object position prior x,y,z in the hand frame, m");
+  app.add_option("--rate", rate_hz, "camera frame rate, Hz")->check(CLI::Range(1.0, 120.0));
+  app.add_option("--latency-ms", cfg.latency_ms, "camera-to-pose pipeline latency added to the capture time, ms")
+      ->check(CLI::Range(0.0, 500.0));
+  app.add_option("--max-truth-age-ms", cfg.max_truth_age_ms, "skip a frame when the newest truth is older, ms");
+  app.add_option("--preview-hz", preview_hz, "CAMERA_PREVIEW rate, Hz (0 = off)")->check(CLI::Range(0.0, 30.0));
+  app.add_option("--frames-dir", cfg.frames_dir, "write sample PNG frames (colour | depth) into this directory");
+  app.add_option("--frame-every", cfg.frame_every, "one sample frame every this many camera frames (count)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--camera-distance", cfg.placement.distance_m, "camera distance from the object's nominal position, m");
+  app.add_option("--camera-azimuth", cfg.placement.azimuth_deg, "camera azimuth about the hand's z axis from x, deg");
+  app.add_option("--camera-elevation", cfg.placement.elevation_deg, "camera elevation, negative = below, deg");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  cfg.seed = static_cast<uint64_t>(seed);
+  try {
+    const std::vector<double> p = parse_numbers(prior_position);
+    if (p.size() != 3) throw std::invalid_argument("--prior-position needs x,y,z");
+    cfg.prior_position_H = Eigen::Vector3d(p[0], p[1], p[2]);
+    if (!start.empty()) {
+      Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+      prior.translation() = cfg.prior_position_H;
+      if (start.size() == 1) {
+        const auto face = cube_face_index(start[0]);
+        if (!face) throw std::invalid_argument("--start: unknown face '" + start + "'");
+        prior.linear() = cube_face_orientation(*face).toRotationMatrix();
+      } else {
+        const std::vector<double> q = parse_numbers(start);
+        if (q.size() != 4) throw std::invalid_argument("--start needs a face letter or w,x,y,z");
+        prior.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+      }
+      cfg.prior_pose_H = prior;
+    }
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("bad flag: %s", e.what());
+    return 2;
+  }
+  std::unique_ptr<tracker_sim::TrackerNode> node;
+  try {
+    node = std::make_unique<tracker_sim::TrackerNode>(tracker_sim::load_object(cfg.object, asset_dir), cfg);
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("%s", e.what());
+    return 2;
+  }
+
+  install_shutdown_handlers();
+  std::unique_ptr<Bus> bus;
+  try {
+    bus = std::make_unique<Bus>(lcm_url);
+  } catch (const BusError& e) {
+    FG_LOG_ERROR("%s", e.what());
+    return 3;
+  }
+  SafeSubscriber<fglcm::sim_truth_t> truth_sub(*bus, channels::kSimTruth);
+  HealthReporter health(*bus, fglcm::health_t::PROC_TRACKER);
+  TickSourceOptions to;
+  to.mode = parse_clock_mode(clock);
+  to.rate_hz = rate_hz;
+  to.participant = fglcm::health_t::PROC_TRACKER;
+  auto ticks = make_tick_source(*bus, to);
+  FG_LOG_INFO("tracking '%s' at %.0f Hz, clock %s, latency %.1f ms, %s, bus %s", cfg.object.c_str(), rate_hz,
+              clock.c_str(), cfg.latency_ms, cfg.prior_pose_H ? "known start" : "searching for the orientation",
+              bus->url().c_str());
+
+  const int preview_every = preview_hz > 0 ? std::max(1, static_cast<int>(std::lround(rate_hz / preview_hz))) : 0;
+  TickSource::Tick tick;
+  double cpu_sum = 0;
+  int64_t cpu_n = 0;
+  auto last_progress = std::chrono::steady_clock::now();
+  while (ticks->next(&tick)) {
+    const auto pose = node->on_frame(tick.utime, truth_sub.has_message() ? &truth_sub.latest() : nullptr);
+    if (pose) {
+      bus->publish(channels::kObjectPose, *pose);
+      cpu_sum += node->last_cpu_ms();
+      ++cpu_n;
+      if (preview_every > 0 && tick.index % preview_every == 0) {
+        if (const auto preview = node->make_preview()) bus->publish(channels::kCameraPreview, *preview);
+      }
+    }
+    const auto& c = node->counts();
+    if (!pose) {
+      health.set(fglcm::health_t::SEV_WARN, node->last_error().rfind("truth rejected", 0) == 0 ? kCodeTruthRejected
+                                                                                                 : kCodeNoTruth,
+                 node->last_error());
+    } else if (node->state() == tracker_sim::TrackState::kLost || node->state() == tracker_sim::TrackState::kReinit) {
+      health.set(fglcm::health_t::SEV_WARN, kCodeLost, "track lost, re-initialising");
+    } else if (node->state() == tracker_sim::TrackState::kInitializing) {
+      health.set(fglcm::health_t::SEV_WARN, kCodeSearching, "searching for the object");
+    } else {
+      health.ok();
+    }
+    health.set_counts(truth_sub.accepted(), truth_sub.rejected() + c.truth_rejected, ticks->overruns());
+    health.tick(tick.utime);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_progress >= std::chrono::seconds(5)) {
+      last_progress = now;
+      FG_LOG_INFO("frames=%lld state=%s quality=%.2f cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld",
+                  static_cast<long long>(c.frames), tracker_sim::to_string(node->state()),
+                  node->last_result().quality, cpu_n > 0 ? cpu_sum / cpu_n : 0.0,
+                  static_cast<long long>(c.truth_stale), static_cast<long long>(c.truth_rejected + truth_sub.rejected()),
+                  static_cast<long long>(c.lost_frames));
+    }
+    ticks->done();
+  }
+  const std::string reason = ticks->stop_reason();
+  ticks->leave();
+  const auto& c = node->counts();
+  FG_LOG_INFO("stopped (%s): frames=%lld cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld png=%lld",
+              reason.empty() ? "signal" : reason.c_str(), static_cast<long long>(c.frames),
+              cpu_n > 0 ? cpu_sum / cpu_n : 0.0, static_cast<long long>(c.truth_stale),
+              static_cast<long long>(c.truth_rejected + truth_sub.rejected()), static_cast<long long>(c.lost_frames),
+              static_cast<long long>(c.frames_written));
+  health.set(fglcm::health_t::SEV_FATAL, 0, "exiting");
+  health.publish_now(ticks->now_utime());
+  return shutdown_requested() || reason.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return do_main(argc, argv);
+  } catch (const std::exception& e) {
+    FG_LOG_ERROR("fatal: %s", e.what());
+    return 1;
+  }
+}

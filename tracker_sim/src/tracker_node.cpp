@@ -1,0 +1,140 @@
+// tracker_sim's per-frame logic (see tracker_node.hpp).
+#include "fg/tracker_sim/tracker_node.hpp"
+
+#include "fg/tracker_sim/truth_input.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+
+namespace fg::tracker_sim {
+
+namespace {
+
+D415Config preview_config(const D415Config& c) {
+  D415Config p = c;
+  p.width = fglcm::camera_preview_t::WIDTH;
+  p.height = fglcm::camera_preview_t::HEIGHT;
+  return p;
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+}  // namespace
+
+TrackerNode::TrackerNode(ObjectMesh mesh, NodeConfig cfg)
+    : cfg_(std::move(cfg)),
+      camera_(mesh, cfg_.camera, camera_pose_in_hand(cfg_.placement), cfg_.seed),
+      preview_camera_(mesh, preview_config(cfg_.camera), camera_.T_H_C(), cfg_.seed + 1),
+      sample_camera_(mesh, cfg_.camera, camera_.T_H_C(), cfg_.seed + 2),
+      tracker_(std::move(mesh), camera_.intrinsics(), camera_.T_H_C(), cfg_.tracker) {
+  if (!(cfg_.latency_ms >= 0 && cfg_.latency_ms < 1000)) throw std::invalid_argument("latency must be 0..1000 ms");
+  if (cfg_.frame_every < 1) throw std::invalid_argument("frame_every must be >= 1");
+  if (cfg_.prior_pose_H) {
+    tracker_.initialize(*cfg_.prior_pose_H);
+  } else {
+    tracker_.initialize_search(cfg_.prior_position_H);
+  }
+  if (!cfg_.frames_dir.empty()) std::filesystem::create_directories(cfg_.frames_dir);
+}
+
+std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, const fglcm::sim_truth_t* truth) {
+  if (truth == nullptr) {
+    ++counts_.truth_stale;
+    last_error_ = "no simulator truth yet";
+    return std::nullopt;
+  }
+  const double age_ms = static_cast<double>(now_utime - truth->utime) * 1e-3;
+  if (age_ms > cfg_.max_truth_age_ms || age_ms < -cfg_.max_truth_age_ms) {
+    ++counts_.truth_stale;
+    char buf[128];
+    std::snprintf(buf, sizeof(buf), "simulator truth is %.1f ms old (limit %.1f ms)", age_ms, cfg_.max_truth_age_ms);
+    last_error_ = buf;
+    return std::nullopt;
+  }
+  std::string why;
+  const auto conv = convert_truth(*truth, cfg_.object, camera_, &why);
+  if (!conv) {
+    ++counts_.truth_rejected;
+    last_error_ = "truth rejected: " + why;
+    return std::nullopt;
+  }
+  counts_.skipped_geoms += conv->skipped_geoms;
+  const double c0 = thread_cpu_ms();
+  camera_.capture(conv->scene, tracker_.requested_roi(), frame_);
+  frame_.seq = counts_.frames;
+  frame_.capture_utime = truth->utime;
+  last_result_ = tracker_.update(frame_);
+  last_cpu_ms_ = thread_cpu_ms() - c0;
+  last_scene_ = conv->scene;
+  last_capture_utime_ = truth->utime;
+  last_error_.clear();
+
+  fglcm::object_pose_t pose{};
+  pose.capture_utime = truth->utime;
+  pose.utime = truth->utime + static_cast<int64_t>(cfg_.latency_ms * 1e3);
+  pose.frame_seq = counts_.frames;
+  const Eigen::Vector3d p = last_result_.pose_H.translation();
+  const Eigen::Quaterniond q(last_result_.pose_H.linear());
+  for (int i = 0; i < 3; ++i) pose.position[i] = p[i];
+  pose.orientation[0] = q.w();
+  pose.orientation[1] = q.x();
+  pose.orientation[2] = q.y();
+  pose.orientation[3] = q.z();
+  pose.quality = std::clamp(last_result_.quality, 0.0, 1.0);
+  pose.residual_mm = last_result_.residual_mm;
+  pose.n_inliers = last_result_.n_inliers;
+  pose.tracking_state = static_cast<int8_t>(last_result_.state);
+  if (last_result_.state == TrackState::kLost || last_result_.state == TrackState::kReinit) ++counts_.lost_frames;
+
+  if (!cfg_.frames_dir.empty() && counts_.frames % cfg_.frame_every == 0) {
+    // A whole frame from a second camera instance (the tracker's own frame holds only its read-out region).
+    RgbdFrame full;
+    sample_camera_.capture(conv->scene, sample_camera_.intrinsics().full(), full);
+    char name[64];
+    std::snprintf(name, sizeof(name), "/frame_%06lld.png", static_cast<long long>(counts_.frames));
+    try {
+      write_frame_png(cfg_.frames_dir + name, full, 0.30, 0.60);
+      ++counts_.frames_written;
+    } catch (const std::exception& e) {
+      last_error_ = e.what();
+    }
+  }
+  ++counts_.frames;
+  return pose;
+}
+
+std::optional<fglcm::camera_preview_t> TrackerNode::make_preview() {
+  if (!last_scene_) return std::nullopt;
+  RgbdFrame small;
+  preview_camera_.capture(*last_scene_, preview_camera_.intrinsics().full(), small);
+  fglcm::camera_preview_t msg{};
+  msg.utime = last_capture_utime_;
+  msg.frame_seq = counts_.frames - 1;
+  for (int y = 0; y < fglcm::camera_preview_t::HEIGHT; ++y) {
+    for (int x = 0; x < fglcm::camera_preview_t::WIDTH; ++x) {
+      const cv::Vec3b c = small.colour(y, x);
+      msg.rgb[y][3 * x + 0] = static_cast<uint8_t>(c[2]);
+      msg.rgb[y][3 * x + 1] = static_cast<uint8_t>(c[1]);
+      msg.rgb[y][3 * x + 2] = static_cast<uint8_t>(c[0]);
+      msg.depth_mm[y][x] = static_cast<int16_t>(std::min<int>(small.depth_mm(y, x), 32767));
+    }
+  }
+  const Eigen::Vector3d p = last_result_.pose_H.translation();
+  const Eigen::Quaterniond q(last_result_.pose_H.linear());
+  for (int i = 0; i < 3; ++i) msg.est_position[i] = p[i];
+  msg.est_orientation[0] = q.w();
+  msg.est_orientation[1] = q.x();
+  msg.est_orientation[2] = q.y();
+  msg.est_orientation[3] = q.z();
+  return msg;
+}
+
+}  // namespace fg::tracker_sim
