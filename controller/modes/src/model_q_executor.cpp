@@ -575,19 +575,27 @@ void ModelQExecutor::plan_palm(std::function<double()> target, const std::string
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol) {
+void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol,
+                                bool must_reach, bool long_timeout) {
   Phase ph;
   ph.name = name;
-  ph.max_s = cfg_.servo_timeout_s;
+  // Placing where 1-2 will pinch must succeed (a centre of mass pinched above the axle would flip):
+  // it gets the time a slip-controlled lowering needs and fails, holding, if it cannot get close.
+  ph.max_s = must_reach ? cfg_.servo_lower_timeout_s + 1.0 : long_timeout ? cfg_.servo_lower_timeout_s : cfg_.servo_timeout_s;
   ph.enter = [this] {
     servo_ok_since_ = -1;
     servo_start_com_ = com();
     servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
   };
-  ph.tick = [this, target, tol] {
+  ph.tick = [this, target, tol, must_reach] {
     if (!have_pose()) return false;
     const Eigen::Vector2d t = target();
+    if (must_reach && 1e-6 * static_cast<double>(now_ - phase_start_) >= cfg_.servo_lower_timeout_s) {
+      if (servo_err_.norm() < cfg_.servo_accept) return true;
+      fail(fmt("%s: could not place the object (%.1f mm off)", phase_name_.c_str(), 1e3 * servo_err_.norm()));
+      return false;
+    }
     const Eigen::Vector3d c = history_.mean_com(3);
     const double ey = t.x() - c.y();
     const double ez = t.y() - c.z();
@@ -596,7 +604,10 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
     // friction: once the grip passes the friction limit the slip runs away). s falls slowly while the
     // object is still, is held while it slides, and is bumped up to catch it when it slides fast.
     const double vz = history_.com_velocity(cfg_.slip_velocity_span_s * 1e6).z();
-    double ds = std::clamp(cfg_.servo_gain_z * ez * dt_, -cfg_.servo_down_rate * dt_, lim);
+    // The grip is well above the slip limit while the finger currents are high: loosen fast there.
+    const double grip = 0.5 * (motors_.current[kF3] + motors_.current[kF4]);
+    const double down = grip > cfg_.slip_fast_current ? cfg_.servo_rate : cfg_.servo_down_rate;
+    double ds = std::clamp(cfg_.servo_gain_z * ez * dt_, -down * dt_, lim);
     if (ez < 0.0) {
       if (vz < -cfg_.slip_catch_speed) {
         if (now_ - last_catch_ > static_cast<int64_t>(cfg_.slip_catch_interval_s * 1e6)) {
@@ -648,7 +659,7 @@ void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, doubl
 void ModelQExecutor::plan_settle() {
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
-  plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol);
+  plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol, true, false);
   plan_close_pair(cfg_.pair_current);
   plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
   plan_wait_rest("settle: rest", 0.1, 1.0);
@@ -668,7 +679,7 @@ void ModelQExecutor::plan_yaw_regrasp() {
   plan_open_pair();
   plan_wait_rest("yaw: slip to square", 0.15, 1.0);
   plan_palm([this] { return yaw_residual(); }, "yaw: palm back");
-  plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol);
+  plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol, true, false);
   plan_close_pair(cfg_.pair_current);
   plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
   plan_wait_rest("yaw: rest", 0.1, 1.0);
@@ -724,7 +735,7 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     swing_rho_ = rho;
     return Eigen::Vector2d(-rho * std::sin(aa), axle_light_z_ - rho * std::cos(aa) - pinch_drag_[1]);
   };
-  plan_servo(aim, "roll: place off the axle", cfg_.servo_tol);
+  plan_servo(aim, "roll: place off the axle", cfg_.servo_tol, false, false);
   plan_close_pair(cfg_.pair_swing_current);
   Phase mark;
   mark.name = "roll: swing start";
@@ -874,8 +885,9 @@ bool ModelQExecutor::plan_next() {
       const bool y = job_ == Job::kTransY;
       const Eigen::Vector2d t(start_com_.y() + (y ? action_.magnitude : 0.0),
                               start_com_.z() + (y ? 0.0 : action_.magnitude));
-      plan_servo([t] { return t; }, y ? "y: move" : "z: move", cfg_.servo_tol);
-      plan_close_pair(cfg_.pair_current);
+      plan_servo([t] { return t; }, y ? "y: move" : "z: move", cfg_.servo_tol, false, true);
+      // The object stays in 3-4's hold: a 1-2 re-pinch would drag it up again (and the next rotation
+      // starts with its own settle or placement anyway).
       Phase mark;
       mark.name = "translated";
       mark.tick = [this] {

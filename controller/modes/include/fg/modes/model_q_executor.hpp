@@ -88,6 +88,9 @@ struct GaitConfig {
   int servo_check_window = 8;
   double servo_hold_s = 0.12;
   double servo_timeout_s = 2.5;
+  double servo_lower_timeout_s = 8.0;    // a placement that must succeed (may need a slow lowering)
+  double servo_accept = 0.0025;          // m: still good enough for it at that timeout
+  double slip_fast_current = 0.24;       // A: 3-4 grip this strong is far from slipping
   double servo_min_below_contact = 0.10;  // s never goes below contact - this (grip kept)
   // Geometry (hand frame), m.
   // The pads sit lower under a light pinch (the distal links curl less): one axle height per pinch.
@@ -188,7 +191,8 @@ class ModelQExecutor : public ModeExecutor {
   // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
   void plan_release_fingers(double pinch_current, double after_current);
   void plan_palm(std::function<double()> target, const std::string& name);
-  void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol);
+  void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol, bool must_reach,
+                  bool long_timeout);
   void plan_wait_rest(const std::string& name, double min_s, double max_s);
   void plan_yaw_regrasp();
   void plan_roll_cycle(double cycle_target);
