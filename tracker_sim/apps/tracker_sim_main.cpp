@@ -179,7 +179,6 @@ int do_main(int argc, char** argv) {
               cpu_n > 0 ? cpu_sum / cpu_n : 0.0, static_cast<long long>(c.truth_stale),
               static_cast<long long>(c.truth_rejected + truth_sub.rejected()), static_cast<long long>(c.lost_frames),
               static_cast<long long>(c.frames_written));
-  health.set(fglcm::health_t::SEV_FATAL, 0, "exiting");
   health.publish_now(ticks->now_utime());
   return shutdown_requested() || reason.empty() ? 0 : 1;
 }
