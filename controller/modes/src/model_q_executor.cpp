@@ -109,6 +109,10 @@ void ModelQExecutor::begin_settle(int64_t utime, const PoseEstimate& pose, const
   start(Job::kSettle, utime, pose, motors);
 }
 
+void ModelQExecutor::begin_handover(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) {
+  start(Job::kHandover, utime, pose, motors);
+}
+
 void ModelQExecutor::begin_action(const Action& action, int64_t utime, const PoseEstimate& pose,
                                   const MotorStatus& motors) {
   Job job = Job::kNone;
@@ -832,6 +836,17 @@ bool ModelQExecutor::plan_next() {
       if (stage_ == 0) {
         stage_ = 1;
         plan_settle();
+        return true;
+      }
+      return false;
+    case Job::kHandover:
+      if (stage_ == 0) {
+        stage_ = 1;
+        if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) {
+          plan_close_fingers(cfg_.finger_regrasp_squeeze);
+        }
+        if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
+        plan_wait_rest("hand-over: rest", 0.15, 1.0);
         return true;
       }
       return false;

@@ -156,6 +156,9 @@ class ModelQExecutor : public ModeExecutor {
   const ObjectModel& object() const { return object_; }
   // Starts a settle step on its own (the object ends settled under the pinch axle).
   void begin_settle(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors);
+  // Hands the object from 1-2 to 3-4 (the regrasp of the yaw gait, without moving the palm): 3-4 take
+  // it, 1-2 let go; it ends held by 3-4. Used by the regrasp characterization (Fig. 7).
+  void begin_handover(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors);
   const std::string& phase() const { return phase_name_; }
   // Optional trace of decisions and phase ends (for tools; never needed for control).
   void set_trace(std::function<void(const std::string&)> trace) { trace_ = std::move(trace); }
@@ -170,7 +173,7 @@ class ModelQExecutor : public ModeExecutor {
     std::function<bool()> tick;  // true = done (checked once min_s has passed)
   };
 
-  enum class Job { kNone, kGrasp, kSettle, kYaw, kRoll, kTransY, kTransZ };
+  enum class Job { kNone, kGrasp, kSettle, kHandover, kYaw, kRoll, kTransY, kTransZ };
 
   // Input handling.
   bool accept_pose(const PoseEstimate& pose);

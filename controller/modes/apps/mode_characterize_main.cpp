@@ -1,0 +1,129 @@
+// mode_characterize: drives each of the Model Q's safe modes from the canonical grasp in lockstep,
+// in-process (simulated hand at 1 kHz, servo status at 200 Hz, the mode executor at 60 Hz, pose
+// estimates from simulator truth through PoseEstimate with tracker-like noise and latency), measures
+// every displacement from simulator truth, reproduces the paper's regrasp characterization (Fig. 7) and
+// estimates rho. Writes steps.csv, fig7.csv, steps.png and fig7.png into --out; prints a table and ends
+// with `yaw_deg=X roll_deg=Y ytrans_mm=Z ztrans_mm=W drops=N rho_est=R`.
+// Exit codes: 0 measured, 1 a drop or a failed step, 2 bad flags, 3 no model / output error.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fg/modes/characterize.hpp"
+#include "fg/sim/hand_sim.hpp"
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+void print_table(const std::vector<fg::modes::ModeSummary>& rows, const char* title) {
+  std::printf("\n%s\n", title);
+  std::printf("%-16s %4s %5s %10s %9s %10s %12s %8s\n", "step", "n", "fail", "mean", "spread", "mean|err|",
+              "off-axis", "time_s");
+  for (const auto& s : rows) {
+    const bool rot = s.mode == fg::modes::Mode::kRotZ || s.mode == fg::modes::Mode::kRotX;
+    const double k = rot ? 1.0 / kDeg : 1e3;
+    std::printf("%-16s %4d %5d %8.2f%s %7.2f%s %8.2f%s %8.2f%s %8.2f\n", s.label.c_str(), s.n, s.failures, s.mean * k,
+                rot ? "d" : "mm", s.stddev * k, rot ? "d" : "mm", s.mean_abs_error * k, rot ? "d" : "mm",
+                s.coupling * k, rot ? "deg" : "mm ", s.mean_duration);
+  }
+}
+
+int do_main(int argc, char** argv) {
+  CLI::App app{"Characterize the Model Q's safe modes in simulation (figures from simulator truth)"};
+  fg::modes::CharacterizeOptions o;
+  std::string out = "mode_characterize_out";
+  std::string suite = "characterize";
+  bool no_noise = false, verbose = false;
+  app.add_option("--object", o.object, "object: cube, sphere, truck, duck, bunny")->required();
+  app.add_option("--seed", o.seed, "seed of the pose-estimate noise and the randomised runs")->required();
+  app.add_option("--out", out, "output folder for steps.csv, fig7.csv, steps.png, fig7.png");
+  app.add_option("--suite", suite,
+                 "characterize (per-mode steps + Fig. 7), steps, fig7, or acceptance (adds the mixed sequence "
+                 "and the randomised runs)")
+      ->check(CLI::IsMember({"characterize", "steps", "fig7", "acceptance"}));
+  app.add_option("--runs", o.randomised_runs, "randomised runs in the acceptance suite")->check(CLI::Range(0, 200));
+  app.add_option("--models-dir", o.models_dir, "models directory (default: the build tree's)");
+  app.add_flag("--no-noise", no_noise, "pose estimate = truth with latency only (no noise)");
+  app.add_flag("-v,--verbose", verbose, "print every step and the executor's decisions");
+  CLI11_PARSE(app, argc, argv);
+  if (!fg::sim::is_object_name(o.object)) {
+    std::fprintf(stderr, "mode_characterize: unknown object '%s'\n", o.object.c_str());
+    return 2;
+  }
+  o.noise = !no_noise;
+  o.trace = verbose;
+  o.log = [verbose](const std::string& s) {
+    if (verbose || s.rfind("block", 0) == 0 || s.rfind("fig7", 0) == 0) std::printf("%s\n", s.c_str());
+    std::fflush(stdout);
+  };
+  if (!verbose) {
+    o.log = [](const std::string& s) {
+      if (s.rfind("  #", 0) != 0) std::printf("%s\n", s.c_str());
+      std::fflush(stdout);
+    };
+  }
+
+  fg::modes::CharacterizeResult r;
+  try {
+    fg::modes::RigConfig rc;
+    rc.object = o.object;
+    rc.models_dir = o.models_dir;
+    rc.noise_enabled = o.noise;
+    r.pose_source = fg::modes::SimRig(rc).pose_source();
+    std::printf("object=%s seed=%llu suite=%s pose_source: %s\n", o.object.c_str(),
+                static_cast<unsigned long long>(o.seed), suite.c_str(), r.pose_source.c_str());
+    if (suite == "characterize" || suite == "steps") fg::modes::run_steps_suite(o, &r);
+    if (suite == "characterize" || suite == "fig7") fg::modes::run_fig7_suite(o, &r);
+    if (suite == "acceptance") fg::modes::run_acceptance_suite(o, &r);
+  } catch (const fg::sim::SimError& e) {
+    std::fprintf(stderr, "mode_characterize: %s\n", e.what());
+    return 3;
+  }
+
+  print_table(fg::modes::summarize(r.steps, "steps"), "per-step displacement from the canonical grasp (truth)");
+  if (suite == "acceptance") {
+    print_table(fg::modes::summarize(r.steps, "randomised"), "randomised runs (truth)");
+  }
+  std::printf("\ncumulative: yaw +%.1f / -%.1f deg, roll +%.1f / -%.1f deg, y +%.1f / -%.1f mm, z +%.1f / -%.1f mm\n",
+              r.yaw_pos / kDeg, r.yaw_neg / kDeg, r.roll_pos / kDeg, r.roll_neg / kDeg, r.y_pos * 1e3, r.y_neg * 1e3,
+              r.z_pos * 1e3, r.z_neg * 1e3);
+  std::printf("time per 90 deg: yaw %.2f s, roll %.2f s (simulated)\n", r.yaw_s_per_90, r.roll_s_per_90);
+  if (r.mixed_final_error >= 0.0) std::printf("mixed sequence final error: %.1f deg\n", r.mixed_final_error / kDeg);
+  if (r.randomised_runs > 0) {
+    std::printf("randomised runs: %d, with a drop: %d\n", r.randomised_runs, r.randomised_drops);
+  }
+  if (!r.fig7.empty()) {
+    std::printf("fig7: rho_max=%.2f rad (largest start perturbation every transfer survived, worst axis), "
+                "rho_est=%.2f rad (x 0.4, the paper's 0.2 / 0.5)\n", r.rho_max, r.rho_est);
+  }
+  for (const auto& n : r.notes) std::printf("note: %s\n", n.c_str());
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  std::string why;
+  bool wrote = true;
+  wrote &= fg::modes::write_steps_csv(out + "/steps.csv", r.steps, &why);
+  wrote &= fg::modes::plot_steps(out + "/steps.png", r.steps, "mode_characterize " + o.object + ": asked vs achieved (truth)", &why);
+  if (!r.fig7.empty()) {
+    wrote &= fg::modes::write_fig7_csv(out + "/fig7.csv", r.fig7, &why);
+    wrote &= fg::modes::plot_fig7(out + "/fig7.png", r.fig7, "regrasp characterization (Fig. 7), " + o.object, &why);
+  }
+  if (!wrote) std::fprintf(stderr, "mode_characterize: %s\n", why.c_str());
+  std::printf("wrote %s/steps.csv %s/steps.png%s\n", out.c_str(), out.c_str(),
+              r.fig7.empty() ? "" : (" " + out + "/fig7.csv " + out + "/fig7.png").c_str());
+  const double yaw = std::min(r.yaw_pos, r.yaw_neg) / kDeg, roll = std::min(r.roll_pos, r.roll_neg) / kDeg;
+  const double ytr = std::min(r.y_pos, r.y_neg) * 1e3, ztr = std::min(r.z_pos, r.z_neg) * 1e3;
+  std::printf("yaw_deg=%.1f roll_deg=%.1f ytrans_mm=%.1f ztrans_mm=%.1f drops=%d rho_est=%.2f\n", yaw, roll, ytr, ztr,
+              r.drops, r.rho_est);
+  if (!wrote) return 3;
+  return (r.drops > 0 || r.failures > 0) ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return do_main(argc, argv); }

@@ -1,0 +1,108 @@
+// Characterization of the Model Q's safe modes in simulation (mode_characterize): the executor drives the
+// simulated hand from tracker-like pose estimates and motor status (SimRig); every figure here is
+// measured from simulator truth. Suites:
+//   steps       per-mode displacement from the canonical grasp (small and 90 deg steps, translations),
+//               cumulative yaw and roll in each direction
+//   fig7        the paper's regrasp characterization: start orientation perturbed about each axis within
+//               +-0.5 rad, the grasp transferred to the other pair, reconfiguration per axis, rho estimate
+//   acceptance  the acceptance runs (360 deg each way, mixed sequence closed on the estimate,
+//               small steps, translations, seeded randomised runs)
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "fg/modes/sim_rig.hpp"
+
+namespace fg::modes {
+
+// One executed modal step, measured from simulator truth.
+struct StepRecord {
+  std::string suite;
+  std::string object;
+  uint64_t seed = 0;
+  int run = 0;                       // randomised run index (0 = nominal)
+  int index = 0;                     // step index in its sequence
+  Mode mode = Mode::kNone;
+  double requested = 0.0;            // rad or m (what the executor was asked)
+  double achieved = 0.0;             // rad or m, about/along the mode's axis
+  Eigen::Vector3d twist = Eigen::Vector3d::Zero();  // rad, extrinsic x/y/z twists of the step
+  Eigen::Vector3d dpos = Eigen::Vector3d::Zero();   // m, centre-of-mass displacement
+  double duration = 0.0;             // s of simulated time
+  bool ok = false;                   // executor reported done
+  bool dropped = false;
+  std::string failure;
+  int64_t regrasps = 0;              // regrasps during this step
+};
+
+struct Fig7Record {
+  std::string object;
+  char axis = 'z';                   // perturbation axis (hand frame): x roll, y pitch, z yaw
+  std::string method;                // "stand" (placed perturbed, 3-4 take then 1-2) or "palm" (1-2 -> 3-4)
+  double perturbation = 0.0;         // rad
+  Eigen::Vector3d before = Eigen::Vector3d::Zero();  // rad, twists of the held orientation before transfer
+  Eigen::Vector3d after = Eigen::Vector3d::Zero();   // rad, after the transfer (vs the canonical orientation)
+  bool success = false;              // transferred and held, not dropped
+  std::string failure;
+};
+
+struct ModeSummary {
+  std::string label;                 // e.g. "yaw +5 deg"
+  Mode mode = Mode::kNone;
+  double requested = 0.0;
+  int n = 0;
+  int failures = 0;
+  double mean = 0.0, stddev = 0.0;   // achieved, rad or m
+  double mean_abs_error = 0.0;
+  double coupling = 0.0;             // mean |off-axis rotation| (rad) for rotations, mean |off-axis
+                                     // translation| (m) for translations
+  double mean_duration = 0.0;        // s
+};
+
+struct CharacterizeOptions {
+  std::string object = "cube";
+  uint64_t seed = 1;
+  bool noise = true;
+  int randomised_runs = 20;
+  std::string models_dir;
+  std::string scene_file;
+  std::function<void(const std::string&)> log;  // progress lines (may be empty)
+  bool trace = false;                           // executor decision trace through log
+};
+
+struct CharacterizeResult {
+  std::vector<StepRecord> steps;
+  std::vector<Fig7Record> fig7;
+  std::string pose_source;
+  // Largest cumulative rotation/translation reached in each direction (truth), rad / m.
+  double yaw_pos = 0.0, yaw_neg = 0.0, roll_pos = 0.0, roll_neg = 0.0;
+  double y_pos = 0.0, y_neg = 0.0, z_pos = 0.0, z_neg = 0.0;
+  int drops = 0;
+  int failures = 0;
+  double rho_max = 0.0;              // largest perturbation (rad) every transfer survived, worst axis
+  double rho_est = 0.0;              // rho_max scaled by the paper's safety ratio (0.2 / 0.5)
+  // Acceptance figures (when run).
+  double mixed_final_error = -1.0;   // rad
+  double yaw_s_per_90 = 0.0, roll_s_per_90 = 0.0;
+  int randomised_runs = 0, randomised_drops = 0;
+  std::vector<std::string> notes;
+};
+
+void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r);
+void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r);
+void run_acceptance_suite(const CharacterizeOptions& o, CharacterizeResult* r);
+
+std::vector<ModeSummary> summarize(const std::vector<StepRecord>& steps, const std::string& suite);
+const char* mode_name(Mode m);
+
+// Outputs: CSV of steps and of Fig. 7 records; PNG plots (OpenCV drawing). Return false with why.
+bool write_steps_csv(const std::string& path, const std::vector<StepRecord>& steps, std::string* why);
+bool write_fig7_csv(const std::string& path, const std::vector<Fig7Record>& recs, std::string* why);
+bool plot_fig7(const std::string& path, const std::vector<Fig7Record>& recs, const std::string& title, std::string* why);
+bool plot_steps(const std::string& path, const std::vector<StepRecord>& steps, const std::string& title, std::string* why);
+
+}  // namespace fg::modes

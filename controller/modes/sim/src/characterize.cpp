@@ -1,0 +1,640 @@
+#include "fg/modes/characterize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace fg::modes {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Vector3d axis_of(Mode m) {
+  switch (m) {
+    case Mode::kRotZ: return Eigen::Vector3d::UnitZ();
+    case Mode::kRotX: return Eigen::Vector3d::UnitX();
+    case Mode::kTransY: return Eigen::Vector3d::UnitY();
+    case Mode::kTransZ: return Eigen::Vector3d::UnitZ();
+    default: return Eigen::Vector3d::Zero();
+  }
+}
+
+bool is_rotation(Mode m) { return m == Mode::kRotZ || m == Mode::kRotX; }
+
+// One simulated run: rig + executor, with truth bookkeeping for scoring.
+class Session {
+ public:
+  Session(const CharacterizeOptions& o, uint64_t seed, const Variation& v, const fg::sim::Pose* start)
+      : o_(o) {
+    RigConfig rc;
+    rc.object = o.object;
+    rc.models_dir = o.models_dir;
+    rc.scene_file = o.scene_file;
+    rc.seed = seed;
+    rc.noise_enabled = o.noise;
+    rc.variation = v;
+    rig_ = std::make_unique<SimRig>(rc);
+    om_ = rig_->object_model();
+    ex_ = std::make_unique<ModelQExecutor>(om_, GaitConfig{});
+    if (o.trace && o.log) ex_->set_trace([this](const std::string& s) { o_.log("    # " + s); });
+    if (start != nullptr) rig_->reset(*start);
+    q_canon_ = truth_q();
+  }
+
+  SimRig& rig() { return *rig_; }
+  ModelQExecutor& ex() { return *ex_; }
+
+  Eigen::Quaterniond truth_q() const { return to_eigen(rig_->sim().object_state().pose.orientation); }
+  Eigen::Vector3d truth_com() const {
+    const auto s = rig_->sim().object_state();
+    const Eigen::Vector3d p(s.pose.position[0], s.pose.position[1], s.pose.position[2]);
+    return p + to_eigen(s.pose.orientation) * om_.com_in_object;
+  }
+  bool dropped() const { return rig_->sim().dropped(); }
+  const Eigen::Quaterniond& canonical_q() const { return q_canon_; }
+
+  bool grasp(std::string* why) {
+    const StepResult r = rig_->grasp(*ex_, 15.0);
+    if (r.status != Status::kDone || dropped()) {
+      if (why) *why = r.status == Status::kFailed ? r.failure : (dropped() ? "dropped" : "grasp timed out");
+      return false;
+    }
+    q_start_ = truth_q();
+    com_start_ = truth_com();
+    return true;
+  }
+
+  StepRecord step(Mode m, double magnitude) {
+    StepRecord s;
+    s.object = o_.object;
+    s.mode = m;
+    s.requested = magnitude;
+    const Eigen::Quaterniond q0 = truth_q();
+    const Eigen::Vector3d c0 = truth_com();
+    const double t0 = rig_->sim().time();
+    const int64_t g0 = ex_->regrasps();
+    Action a;
+    a.mode = m;
+    a.magnitude = magnitude;
+    const StepResult r = rig_->act(*ex_, a, 60.0);
+    s.duration = rig_->sim().time() - t0;
+    s.twist = relative_twists(truth_q(), q0);
+    s.dpos = truth_com() - c0;
+    s.achieved = is_rotation(m) ? s.twist.dot(axis_of(m)) : s.dpos.dot(axis_of(m));
+    s.ok = r.status == Status::kDone;
+    s.dropped = dropped() || (r.status == Status::kFailed && r.failure.find("dropped") != std::string::npos);
+    if (r.status == Status::kFailed) s.failure = r.failure;
+    if (r.status == Status::kRunning) s.failure = "timed out";
+    s.regrasps = ex_->regrasps() - g0;
+    return s;
+  }
+
+  const Eigen::Vector3d& com_start() const { return com_start_; }
+
+ private:
+  const CharacterizeOptions& o_;
+  std::unique_ptr<SimRig> rig_;
+  std::unique_ptr<ModelQExecutor> ex_;
+  ObjectModel om_;
+  Eigen::Quaterniond q_canon_ = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond q_start_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero();
+};
+
+void say(const CharacterizeOptions& o, const std::string& s) {
+  if (o.log) o.log(s);
+}
+
+std::string fmt(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), f, a, b, c, d);
+  return buf;
+}
+
+std::string step_line(const StepRecord& s) {
+  char buf[320];
+  const bool rot = is_rotation(s.mode);
+  const double k = rot ? 1.0 / kDeg : 1e3;
+  std::snprintf(buf, sizeof(buf), "  %-6s asked %7.2f got %7.2f %s  twist(%.1f %.1f %.1f) deg  dpos(%.1f %.1f %.1f) mm  %.2f s%s%s",
+                mode_name(s.mode), s.requested * k, s.achieved * k, rot ? "deg" : "mm ", s.twist.x() / kDeg,
+                s.twist.y() / kDeg, s.twist.z() / kDeg, s.dpos.x() * 1e3, s.dpos.y() * 1e3, s.dpos.z() * 1e3,
+                s.duration, s.ok ? "" : "  FAILED: ", s.ok ? "" : s.failure.c_str());
+  return buf;
+}
+
+// Runs a block: fresh session, grasp, then the steps; stops at the first failure. Appends the records.
+struct BlockResult {
+  std::vector<StepRecord> steps;
+  bool grasped = false;
+  bool dropped = false;
+  int failures = 0;
+};
+
+BlockResult run_block(const CharacterizeOptions& o, const std::string& suite, const std::string& name,
+                      const std::vector<std::pair<Mode, double>>& seq, uint64_t seed, int run = 0,
+                      const Variation& v = {}, const fg::sim::Pose* start = nullptr) {
+  BlockResult b;
+  say(o, "block " + name);
+  Session s(o, seed, v, start);
+  std::string why;
+  if (!s.grasp(&why)) {
+    say(o, "  grasp FAILED: " + why);
+    b.failures = 1;
+    b.dropped = s.dropped();
+    StepRecord rec;
+    rec.suite = suite;
+    rec.object = o.object;
+    rec.seed = seed;
+    rec.run = run;
+    rec.index = -1;
+    rec.failure = "grasp: " + why;
+    rec.dropped = b.dropped;
+    b.steps.push_back(rec);
+    return b;
+  }
+  b.grasped = true;
+  int i = 0;
+  for (const auto& [m, mag] : seq) {
+    StepRecord rec = s.step(m, mag);
+    rec.suite = suite;
+    rec.seed = seed;
+    rec.run = run;
+    rec.index = i++;
+    say(o, step_line(rec));
+    b.steps.push_back(rec);
+    if (!rec.ok) {
+      ++b.failures;
+      b.dropped = b.dropped || rec.dropped;
+      break;
+    }
+  }
+  return b;
+}
+
+void accumulate(const std::vector<StepRecord>& steps, Mode m, double* pos, double* neg) {
+  // Largest cumulative motion reached in each direction along consecutive steps of one mode.
+  double cum = 0.0, lo = 0.0, hi = 0.0;
+  for (const auto& s : steps) {
+    if (s.mode != m || s.index < 0) continue;
+    cum += s.achieved;
+    hi = std::max(hi, cum);
+    lo = std::min(lo, cum);
+  }
+  *pos = std::max(*pos, hi);
+  // The negative run starts at the peak: what was reached going back from there.
+  double peak = 0.0, back = 0.0;
+  cum = 0.0;
+  for (const auto& s : steps) {
+    if (s.mode != m || s.index < 0) continue;
+    cum += s.achieved;
+    peak = std::max(peak, cum);
+    back = std::max(back, peak - cum);
+  }
+  *neg = std::max(*neg, std::max(-lo, back));
+}
+
+Variation random_variation(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Variation v;
+  v.mass_scale = 1.0 + 0.15 * u(rng);
+  v.object_friction_scale = 1.0 + 0.15 * u(rng);
+  for (double& f : v.pad_friction_scale) f = 1.0 + 0.10 * u(rng);
+  v.tendon_frictionloss = 0.1 * (1.0 + u(rng));  // 0-0.2 N
+  return v;
+}
+
+fg::sim::Pose perturbed_start(const fg::sim::Pose& canonical, const Eigen::Quaterniond& dq, const Eigen::Vector3d& dp,
+                              const ObjectModel& om) {
+  // Rotate about the centre of mass, keep the centre of mass where the canonical start has it.
+  const Eigen::Vector3d p0(canonical.position[0], canonical.position[1], canonical.position[2]);
+  const Eigen::Quaterniond q0(canonical.orientation[0], canonical.orientation[1], canonical.orientation[2],
+                              canonical.orientation[3]);
+  const Eigen::Vector3d com = p0 + q0 * om.com_in_object + dp;
+  const Eigen::Quaterniond q = (dq * q0).normalized();
+  const Eigen::Vector3d p = com - q * om.com_in_object;
+  fg::sim::Pose out;
+  out.position = {p.x(), p.y(), p.z()};
+  out.orientation = {q.w(), q.x(), q.y(), q.z()};
+  return out;
+}
+
+}  // namespace
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::kRotZ: return "yaw";
+    case Mode::kRotX: return "roll";
+    case Mode::kTransY: return "y";
+    case Mode::kTransZ: return "z";
+    default: return "none";
+  }
+}
+
+void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
+  using M = Mode;
+  const double d90 = 90 * kDeg;
+  struct Block {
+    std::string name;
+    std::vector<std::pair<Mode, double>> seq;
+  };
+  std::vector<Block> blocks;
+  {
+    Block b{"yaw 5 x +90 then 5 x -90", {}};
+    for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotZ, d90);
+    for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotZ, -d90);
+    blocks.push_back(b);
+  }
+  {
+    Block b{"roll 5 x +90 then 5 x -90", {}};
+    for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotX, d90);
+    for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotX, -d90);
+    blocks.push_back(b);
+  }
+  {
+    Block b{"yaw 6 x +5 then 6 x -5 deg", {}};
+    for (int i = 0; i < 6; ++i) b.seq.emplace_back(M::kRotZ, 5 * kDeg);
+    for (int i = 0; i < 6; ++i) b.seq.emplace_back(M::kRotZ, -5 * kDeg);
+    blocks.push_back(b);
+  }
+  {
+    Block b{"roll 4 x +15 then 4 x -15 deg", {}};
+    for (int i = 0; i < 4; ++i) b.seq.emplace_back(M::kRotX, 15 * kDeg);
+    for (int i = 0; i < 4; ++i) b.seq.emplace_back(M::kRotX, -15 * kDeg);
+    blocks.push_back(b);
+  }
+  {
+    Block b{"y 2 x +5, 4 x -5, 2 x +5 mm, then z the same", {}};
+    for (const Mode m : {M::kTransY, M::kTransZ}) {
+      for (const double d : {0.005, 0.005, -0.005, -0.005, -0.005, -0.005, 0.005, 0.005}) b.seq.emplace_back(m, d);
+    }
+    blocks.push_back(b);
+  }
+  for (const auto& blk : blocks) {
+    BlockResult b = run_block(o, "steps", blk.name, blk.seq, o.seed);
+    r->drops += b.dropped ? 1 : 0;
+    r->failures += b.failures;
+    accumulate(b.steps, M::kRotZ, &r->yaw_pos, &r->yaw_neg);
+    accumulate(b.steps, M::kRotX, &r->roll_pos, &r->roll_neg);
+    accumulate(b.steps, M::kTransY, &r->y_pos, &r->y_neg);
+    accumulate(b.steps, M::kTransZ, &r->z_pos, &r->z_neg);
+    r->steps.insert(r->steps.end(), b.steps.begin(), b.steps.end());
+  }
+  double ty = 0, ny = 0, tr = 0, nr = 0;
+  for (const auto& s : r->steps) {
+    if (s.suite != "steps" || !s.ok || std::abs(s.requested) < 80 * kDeg) continue;
+    if (s.mode == M::kRotZ) { ty += s.duration; ny += std::abs(s.achieved) / d90; }
+    if (s.mode == M::kRotX) { tr += s.duration; nr += std::abs(s.achieved) / d90; }
+  }
+  r->yaw_s_per_90 = ny > 0 ? ty / ny : 0.0;
+  r->roll_s_per_90 = nr > 0 ? tr / nr : 0.0;
+}
+
+void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
+  const int n = 11;
+  const char axes[3] = {'x', 'y', 'z'};
+  double rho_axis[3] = {0.5, 0.5, 0.5};
+  for (int ai = 0; ai < 3; ++ai) {
+    say(o, std::string("fig7: start orientation perturbed about ") + axes[ai] + " (placed on the stand; 3-4 take, transfer to 1-2)");
+    std::vector<std::pair<double, bool>> outcome;
+    for (int k = 0; k < n; ++k) {
+      const double p = -0.5 + k * (1.0 / (n - 1));
+      Fig7Record rec;
+      rec.object = o.object;
+      rec.axis = axes[ai];
+      rec.method = "stand";
+      rec.perturbation = p;
+      Session s(o, o.seed + 100 + k, Variation{}, nullptr);
+      Eigen::Vector3d ax = Eigen::Vector3d::Zero();
+      ax[ai] = 1.0;
+      const fg::sim::Pose start = perturbed_start(s.rig().canonical_start(), Eigen::Quaterniond(Eigen::AngleAxisd(p, ax)),
+                                                  Eigen::Vector3d::Zero(), s.rig().object_model());
+      s.rig().reset(start);
+      // Twists relative to the canonical start orientation (identity in every scene).
+      rec.before = relative_twists(s.truth_q(), Eigen::Quaterniond::Identity());
+      std::string why;
+      const bool ok = s.grasp(&why);
+      rec.after = relative_twists(s.truth_q(), Eigen::Quaterniond::Identity());
+      if (ok) s.rig().idle(s.ex(), 1.0);
+      rec.success = ok && !s.dropped() && s.rig().sim().object_hand_contacts() > 0;
+      if (!rec.success) rec.failure = ok ? "dropped while holding" : why;
+      say(o, fmt("  p=%+.2f rad: reconfiguration x %+.3f y %+.3f z %+.3f rad", p, rec.after.x() - rec.before.x(),
+                 rec.after.y() - rec.before.y(), rec.after.z() - rec.before.z()) +
+                 (rec.success ? "" : "  FAILED: " + rec.failure));
+      outcome.emplace_back(p, rec.success);
+      r->fig7.push_back(rec);
+    }
+    // Largest |p| such that every perturbation of that size or smaller succeeded.
+    double best = 0.0;
+    for (double lim = 0.0; lim <= 0.5 + 1e-9; lim += 0.1) {
+      bool all = true;
+      for (const auto& [p, okp] : outcome) {
+        if (std::abs(p) <= lim + 1e-9 && !okp) all = false;
+      }
+      if (all) best = lim;
+    }
+    rho_axis[ai] = best;
+  }
+  // The yaw gait's own hand-over: 1-2 -> 3-4 with the palm turned by p (slip to square for a cube).
+  if (o.object == "cube") {
+    say(o, "fig7: yaw perturbed by the palm, transfer 1-2 -> 3-4");
+    for (int k = 0; k < n; ++k) {
+      const double p = -0.5 + k * (1.0 / (n - 1));
+      Fig7Record rec;
+      rec.object = o.object;
+      rec.axis = 'z';
+      rec.method = "palm";
+      rec.perturbation = p;
+      Session s(o, o.seed + 200 + k, Variation{}, nullptr);
+      std::string why;
+      bool ok = s.grasp(&why);
+      if (ok && std::abs(p) > 1e-6) {
+        const StepRecord st = s.step(Mode::kRotZ, p);
+        ok = st.ok;
+        if (!ok) why = st.failure;
+      }
+      rec.before = relative_twists(s.truth_q(), Eigen::Quaterniond::Identity());
+      if (ok) {
+        s.ex().begin_handover(s.rig().utime(), s.rig().estimate(), s.rig().status());
+        const StepResult hr = s.rig().run(s.ex(), 10.0);
+        ok = hr.status == Status::kDone;
+        if (!ok) why = hr.failure;
+        if (ok) s.rig().idle(s.ex(), 1.0);
+      }
+      rec.after = relative_twists(s.truth_q(), Eigen::Quaterniond::Identity());
+      rec.success = ok && !s.dropped();
+      if (!rec.success) rec.failure = why.empty() ? "dropped" : why;
+      say(o, fmt("  p=%+.2f rad: yaw before %+.3f after %+.3f rad", p, rec.before.z(), rec.after.z()) +
+                 (rec.success ? "" : "  FAILED: " + rec.failure));
+      r->fig7.push_back(rec);
+    }
+  }
+  r->rho_max = std::min({rho_axis[0], rho_axis[1], rho_axis[2]});
+  r->rho_est = r->rho_max * (0.2 / 0.5);
+  say(o, fmt("fig7: every transfer held up to |p| = %.1f (x) %.1f (y) %.1f (z) rad", rho_axis[0], rho_axis[1], rho_axis[2]));
+}
+
+void run_acceptance_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
+  run_steps_suite(o, r);
+  // Mixed: yaw +90, roll +90, yaw -90, roll -90, three times, each magnitude closed on the estimate
+  // (what Alg. 3 would ask: the rest of the way to the sequence's next target orientation).
+  {
+    say(o, "block mixed (yaw +90, roll +90, yaw -90, roll -90) x 3, closed on the pose estimate");
+    Session s(o, o.seed + 7, Variation{}, nullptr);
+    std::string why;
+    if (!s.grasp(&why)) {
+      ++r->failures;
+      r->notes.push_back("mixed: grasp failed: " + why);
+    } else {
+      Eigen::Quaterniond target_est = s.rig().estimate().orientation;
+      Eigen::Quaterniond target_truth = s.truth_q();
+      int i = 0;
+      bool ok = true;
+      for (int rep = 0; rep < 3 && ok; ++rep) {
+        const std::pair<Mode, double> seq[4] = {{Mode::kRotZ, 90 * kDeg}, {Mode::kRotX, 90 * kDeg},
+                                                {Mode::kRotZ, -90 * kDeg}, {Mode::kRotX, -90 * kDeg}};
+        for (const auto& [m, a] : seq) {
+          const Eigen::Quaterniond dq(Eigen::AngleAxisd(a, axis_of(m)));
+          target_est = (dq * target_est).normalized();
+          target_truth = (dq * target_truth).normalized();
+          const double mag = twist_angle(target_est * s.rig().estimate().orientation.inverse(), axis_of(m));
+          StepRecord rec = s.step(m, mag);
+          rec.suite = "mixed";
+          rec.seed = o.seed + 7;
+          rec.index = i++;
+          say(o, step_line(rec));
+          r->steps.push_back(rec);
+          if (!rec.ok) {
+            ok = false;
+            ++r->failures;
+            r->drops += rec.dropped ? 1 : 0;
+            break;
+          }
+        }
+      }
+      if (ok) {
+        r->mixed_final_error = s.truth_q().angularDistance(target_truth);
+        say(o, fmt("  mixed final error %.1f deg", r->mixed_final_error / kDeg));
+      }
+    }
+  }
+  // Seeded randomised runs: mass, friction, tendon friction and the start pose varied a little.
+  for (int run = 1; run <= o.randomised_runs; ++run) {
+    const uint64_t seed = o.seed * 1000 + static_cast<uint64_t>(run);
+    std::mt19937_64 rng(seed);
+    const Variation v = random_variation(rng);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    RigConfig prc;
+    prc.object = o.object;
+    prc.scene_file = o.scene_file;
+    prc.models_dir = o.models_dir;
+    SimRig probe(prc);
+    const Eigen::Quaterniond dq = Eigen::AngleAxisd(3 * kDeg * u(rng), Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(2 * kDeg * u(rng), Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(2 * kDeg * u(rng), Eigen::Vector3d::UnitY());
+    const Eigen::Vector3d dp(0.002 * u(rng), 0.002 * u(rng), 0.001 * u(rng));
+    const fg::sim::Pose start = perturbed_start(probe.canonical_start(), dq, dp, probe.object_model());
+    const std::vector<std::pair<Mode, double>> seq = {
+        {Mode::kRotZ, 90 * kDeg}, {Mode::kRotX, 90 * kDeg}, {Mode::kRotZ, -90 * kDeg}, {Mode::kRotX, -90 * kDeg},
+        {Mode::kRotZ, 5 * kDeg},  {Mode::kRotZ, 5 * kDeg},  {Mode::kRotX, 15 * kDeg},  {Mode::kRotX, -15 * kDeg},
+        {Mode::kTransY, 0.005},   {Mode::kTransZ, -0.005},  {Mode::kRotZ, 30 * kDeg}};
+    char name[160];
+    std::snprintf(name, sizeof(name), "randomised run %d (seed %llu: mass x%.2f, friction x%.2f, tendon friction %.2f N)",
+                  run, static_cast<unsigned long long>(seed), v.mass_scale, v.object_friction_scale,
+                  v.tendon_frictionloss);
+    BlockResult b = run_block(o, "randomised", name, seq, seed, run, v, &start);
+    ++r->randomised_runs;
+    if (b.dropped) ++r->randomised_drops;
+    r->drops += b.dropped ? 1 : 0;
+    r->failures += b.failures;
+    r->steps.insert(r->steps.end(), b.steps.begin(), b.steps.end());
+  }
+  run_fig7_suite(o, r);
+}
+
+std::vector<ModeSummary> summarize(const std::vector<StepRecord>& steps, const std::string& suite) {
+  std::vector<ModeSummary> out;
+  auto find = [&](Mode m, double req) -> ModeSummary& {
+    for (auto& s : out) {
+      if (s.mode == m && std::abs(s.requested - req) < 1e-9) return s;
+    }
+    ModeSummary s;
+    s.mode = m;
+    s.requested = req;
+    const bool rot = is_rotation(m);
+    s.label = std::string(mode_name(m)) + fmt(rot ? " %+.0f deg" : " %+.0f mm", rot ? req / kDeg : req * 1e3);
+    out.push_back(s);
+    return out.back();
+  };
+  std::vector<std::vector<double>> vals;
+  for (const auto& st : steps) {
+    if (!suite.empty() && st.suite != suite) continue;
+    if (st.index < 0) continue;
+    ModeSummary& s = find(st.mode, st.requested);
+    if (!st.ok) {
+      ++s.failures;
+      continue;
+    }
+    const bool rot = is_rotation(st.mode);
+    Eigen::Vector3d off = rot ? st.twist : st.dpos;
+    const Eigen::Vector3d ax = axis_of(st.mode);
+    off -= off.dot(ax) * ax;
+    const double k = static_cast<double>(s.n);
+    s.mean = (s.mean * k + st.achieved) / (k + 1);
+    s.mean_abs_error = (s.mean_abs_error * k + std::abs(st.achieved - st.requested)) / (k + 1);
+    s.coupling = (s.coupling * k + off.norm()) / (k + 1);
+    s.mean_duration = (s.mean_duration * k + st.duration) / (k + 1);
+    s.stddev += st.achieved * st.achieved;  // second moment for now
+    ++s.n;
+  }
+  for (auto& s : out) {
+    if (s.n > 0) s.stddev = std::sqrt(std::max(0.0, s.stddev / s.n - s.mean * s.mean));
+  }
+  return out;
+}
+
+bool write_steps_csv(const std::string& path, const std::vector<StepRecord>& steps, std::string* why) {
+  std::ofstream f(path);
+  if (!f) {
+    if (why) *why = "cannot write " + path;
+    return false;
+  }
+  f << "suite,object,seed,run,index,mode,requested,achieved,unit,twist_x_deg,twist_y_deg,twist_z_deg,dx_mm,dy_mm,dz_mm,"
+       "duration_s,ok,dropped,regrasps,failure\n";
+  for (const auto& s : steps) {
+    const bool rot = is_rotation(s.mode);
+    const double k = rot ? 1.0 / kDeg : 1e3;
+    std::string fail = s.failure;
+    std::replace(fail.begin(), fail.end(), ',', ';');
+    f << s.suite << ',' << s.object << ',' << s.seed << ',' << s.run << ',' << s.index << ',' << mode_name(s.mode) << ','
+      << s.requested * k << ',' << s.achieved * k << ',' << (rot ? "deg" : "mm") << ',' << s.twist.x() / kDeg << ','
+      << s.twist.y() / kDeg << ',' << s.twist.z() / kDeg << ',' << s.dpos.x() * 1e3 << ',' << s.dpos.y() * 1e3 << ','
+      << s.dpos.z() * 1e3 << ',' << s.duration << ',' << (s.ok ? 1 : 0) << ',' << (s.dropped ? 1 : 0) << ','
+      << s.regrasps << ',' << fail << '\n';
+  }
+  return static_cast<bool>(f);
+}
+
+bool write_fig7_csv(const std::string& path, const std::vector<Fig7Record>& recs, std::string* why) {
+  std::ofstream f(path);
+  if (!f) {
+    if (why) *why = "cannot write " + path;
+    return false;
+  }
+  f << "object,axis,method,perturbation_rad,before_x,before_y,before_z,after_x,after_y,after_z,reconf_x,reconf_y,"
+       "reconf_z,success,failure\n";
+  for (const auto& r : recs) {
+    std::string fail = r.failure;
+    std::replace(fail.begin(), fail.end(), ',', ';');
+    const Eigen::Vector3d d = r.after - r.before;
+    f << r.object << ',' << r.axis << ',' << r.method << ',' << r.perturbation << ',' << r.before.x() << ','
+      << r.before.y() << ',' << r.before.z() << ',' << r.after.x() << ',' << r.after.y() << ',' << r.after.z() << ','
+      << d.x() << ',' << d.y() << ',' << d.z() << ',' << (r.success ? 1 : 0) << ',' << fail << '\n';
+  }
+  return static_cast<bool>(f);
+}
+
+namespace {
+
+// A small scatter panel: x and y ranges in data units, drawn into `img` at `area`.
+struct Panel {
+  cv::Rect area;
+  double x0, x1, y0, y1;
+  cv::Point map(double x, double y) const {
+    const double u = (x - x0) / (x1 - x0), v = (y - y0) / (y1 - y0);
+    return {area.x + static_cast<int>(u * area.width), area.y + area.height - static_cast<int>(v * area.height)};
+  }
+  void frame(cv::Mat& img, const std::string& title, const std::string& xl, const std::string& yl) const {
+    cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
+    cv::line(img, map(x0, 0), map(x1, 0), cv::Scalar(200, 200, 200), 1);
+    cv::line(img, map(0, y0), map(0, y1), cv::Scalar(200, 200, 200), 1);
+    cv::putText(img, title, {area.x, area.y - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, xl, {area.x + area.width / 2 - 60, area.y + area.height + 30}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, yl, {area.x - 5, area.y + area.height + 48}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(80, 80, 80),
+                1, cv::LINE_AA);
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.2f", x0);
+    cv::putText(img, buf, {area.x - 10, area.y + area.height + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1);
+    std::snprintf(buf, sizeof(buf), "%.2f", x1);
+    cv::putText(img, buf, {area.x + area.width - 20, area.y + area.height + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1);
+    std::snprintf(buf, sizeof(buf), "%.2f", y1);
+    cv::putText(img, buf, {area.x - 38, area.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1);
+    std::snprintf(buf, sizeof(buf), "%.2f", y0);
+    cv::putText(img, buf, {area.x - 38, area.y + area.height}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1);
+  }
+};
+
+bool save_png(const std::string& path, const cv::Mat& img, std::string* why) {
+  try {
+    if (cv::imwrite(path, img)) return true;
+  } catch (const cv::Exception& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+  if (why) *why = "cannot write " + path;
+  return false;
+}
+
+}  // namespace
+
+bool plot_fig7(const std::string& path, const std::vector<Fig7Record>& recs, const std::string& title, std::string* why) {
+  // Like the paper's Fig. 7(a): for each perturbation axis, the start rotation about that axis (blue
+  // circle) and the rotation after the transfer (red square), against the perturbation; failures in black.
+  const int W = 1200, H = 460;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, title, {20, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  const std::pair<char, std::string> panels[4] = {
+      {'x', "x (roll), stand"}, {'y', "y (pitch), stand"}, {'z', "z (yaw), stand"}, {'p', "z (yaw), palm 1-2 -> 3-4"}};
+  for (int i = 0; i < 4; ++i) {
+    Panel pn{cv::Rect(70 + i * 285, 70, 230, 300), -0.55, 0.55, -0.8, 0.8};
+    pn.frame(img, panels[i].second, "perturbation (rad)", "rotation about the axis (rad)");
+    for (const auto& r : recs) {
+      const bool palm = r.method == "palm";
+      if ((panels[i].first == 'p') != palm) continue;
+      if (!palm && r.axis != panels[i].first) continue;
+      const int a = r.axis == 'x' ? 0 : r.axis == 'y' ? 1 : 2;
+      const double b = std::clamp(r.before[a], -0.8, 0.8), f = std::clamp(r.after[a], -0.8, 0.8);
+      const cv::Point pb = pn.map(r.perturbation, b), pf = pn.map(r.perturbation, f);
+      cv::line(img, pb, pf, cv::Scalar(190, 190, 190), 1);
+      cv::circle(img, pb, 5, cv::Scalar(200, 80, 0), 2, cv::LINE_AA);
+      const cv::Scalar c = r.success ? cv::Scalar(0, 0, 220) : cv::Scalar(0, 0, 0);
+      cv::rectangle(img, pf - cv::Point(4, 4), pf + cv::Point(4, 4), c, r.success ? cv::FILLED : 2);
+    }
+  }
+  cv::putText(img, "blue circle: start (held before the transfer); red square: after the transfer; black: failed",
+              {70, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  return save_png(path, img, why);
+}
+
+bool plot_steps(const std::string& path, const std::vector<StepRecord>& steps, const std::string& title, std::string* why) {
+  // Asked vs achieved per step, one panel per mode (rotations in deg, translations in mm).
+  const int W = 1200, H = 460;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, title, {20, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  const Mode modes[4] = {Mode::kRotZ, Mode::kRotX, Mode::kTransY, Mode::kTransZ};
+  for (int i = 0; i < 4; ++i) {
+    const bool rot = is_rotation(modes[i]);
+    const double lim = rot ? 110.0 : 8.0;
+    Panel pn{cv::Rect(70 + i * 285, 70, 230, 300), -lim, lim, -lim, lim};
+    pn.frame(img, std::string(mode_name(modes[i])) + (rot ? " (deg)" : " (mm)"), "asked", "achieved (truth)");
+    cv::line(img, pn.map(-lim, -lim), pn.map(lim, lim), cv::Scalar(180, 220, 180), 1);
+    for (const auto& s : steps) {
+      if (s.mode != modes[i] || s.index < 0) continue;
+      const double k = rot ? 1.0 / kDeg : 1e3;
+      const cv::Point p = pn.map(std::clamp(s.requested * k, -lim, lim), std::clamp(s.achieved * k, -lim, lim));
+      cv::circle(img, p, 3, s.ok ? cv::Scalar(200, 80, 0) : cv::Scalar(0, 0, 220), s.ok ? cv::FILLED : 2, cv::LINE_AA);
+    }
+  }
+  return save_png(path, img, why);
+}
+
+}  // namespace fg::modes
