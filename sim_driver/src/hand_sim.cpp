@@ -215,6 +215,7 @@ void HandSim::step(int n) {
     } else {
       for (int i = 0; i < 6; ++i) xfrc[i] = 0.0;
     }
+    const double t_before = d_->time;
     mj_step1(m_, d_);
     for (int i = 0; i < kNumMotors; ++i) {
       const int a = actuator_[i];
@@ -226,7 +227,10 @@ void HandSim::step(int n) {
     }
     mj_step2(m_, d_);
     ++steps_;
-    check_divergence();
+    if (check_divergence()) {
+      // MuJoCo reset mjData (time included); keep the clock running so time never goes backwards.
+      d_->time = t_before + dt;
+    }
     if (!dropped_) {
       const mjtNum* p = d_->xpos + 3 * object_body_;
       const double dx = p[0] - object_home_[0], dy = p[1] - object_home_[1], dz = p[2] - object_home_[2];
@@ -251,17 +255,22 @@ void HandSim::advance_to(double t) {
   }
 }
 
-void HandSim::check_divergence() {
+bool HandSim::check_divergence() {
   // MuJoCo resets mjData itself when accelerations blow up (and bumps these counters); the simulation
   // is then no longer the one that was running, so the driver latches the fault.
   static const int kBad[3] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
+  bool now = false;
   for (int w : kBad) {
     if (d_->warning[w].number != warning_seen_[w]) {
       warning_seen_[w] = d_->warning[w].number;
-      if (!diverged_) ++divergences_;
-      diverged_ = true;
+      now = true;
     }
   }
+  if (now) {
+    if (!diverged_) ++divergences_;
+    diverged_ = true;
+  }
+  return now;
 }
 
 int64_t HandSim::sim_warnings() const {

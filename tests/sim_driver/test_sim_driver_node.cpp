@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
@@ -235,6 +236,27 @@ TEST(DriverNode, PerturbationMovesTheHeldObject) {
   EXPECT_GT(std::sqrt(d2), 0.002);  // pushed at least 2 mm (it may fall out: that is fine)
   EXPECT_EQ(rig.node->perturbations_applied(), 1);
   EXPECT_EQ(rig.node->perturbations_rejected(), 1);
+}
+
+TEST(DriverNode, DivergenceIsAFaultInStatusAndHealth) {
+  Rig rig;
+  SafeSubscriber<health_t> health(rig.bus, channels::kHealth);
+  mjModel* m = const_cast<mjModel*>(rig.sim->model());
+  m->opt.timestep = 0.2;
+  for (int j = 0; j < m->njnt; ++j) m->jnt_stiffness[j] *= 1e4;
+  for (int k = 1; k <= 40 && !rig.sim->diverged(); ++k) {
+    rig.node->advance_to(k * 200000);
+    rig.node->tick(rig.node->sim_utime());
+  }
+  rig.node->tick(rig.node->sim_utime());
+  rig.bus.poll();
+  ASSERT_TRUE(rig.sim->diverged());
+  EXPECT_EQ(rig.node->driver_state(), hand_status_t::DRIVER_FAULT);
+  EXPECT_EQ(rig.node->make_status(0).bus_errors, 1);
+  EXPECT_GT(rig.node->make_truth().sim_warnings, 0);
+  ASSERT_TRUE(health.has_message());
+  EXPECT_EQ(health.latest().severity, health_t::SEV_FAULT);
+  EXPECT_EQ(health.latest().code, kHealthDiverged);
 }
 
 }  // namespace

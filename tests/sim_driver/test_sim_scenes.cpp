@@ -86,3 +86,34 @@ TEST(SceneErrors, MissingFileAndUnknownObjectAreClearErrors) {
 
 }  // namespace
 }  // namespace fg::sim
+
+namespace fg::sim {
+namespace {
+
+TEST(Divergence, IsDetectedLatchedAndCounted) {
+  SimConfig c;
+  c.object = "cube";
+  c.models_dir = FG_SIM_TEST_MODELS_DIR;
+  HandSim dut(c);
+  // Break the model on purpose: a huge step for these stiff flexures and contacts blows up.
+  mjModel* m = const_cast<mjModel*>(dut.model());
+  m->opt.timestep = 0.2;
+  for (int j = 0; j < m->njnt; ++j) m->jnt_stiffness[j] *= 1e4;
+  HandGoals g = CommandFilter().initial_goals();
+  g[kMotorRotaryPair].position = 2.0;
+  g[kMotorRotaryPair].current_limit = 3.0;
+  dut.set_goals(g);
+  for (int i = 0; i < 200 && !dut.diverged(); ++i) dut.step(1);
+  EXPECT_TRUE(dut.diverged());
+  EXPECT_EQ(dut.divergences(), 1);
+  EXPECT_GT(dut.sim_warnings(), 0);
+  dut.step(5);
+  EXPECT_TRUE(dut.diverged());  // latched until reset
+  m->opt.timestep = 0.001;
+  for (int j = 0; j < m->njnt; ++j) m->jnt_stiffness[j] *= 1e-4;
+  dut.reset();
+  EXPECT_FALSE(dut.diverged());
+}
+
+}  // namespace
+}  // namespace fg::sim

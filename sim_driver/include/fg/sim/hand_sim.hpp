@@ -143,7 +143,7 @@ class HandSim {
 
  private:
   void resolve_ids();
-  void check_divergence();
+  bool check_divergence();  // true if MuJoCo reset its state during the last step
   void update_pedestal();
 
   SimConfig config_;
