@@ -365,6 +365,13 @@ ObjectMesh load_mesh_file(const std::string& path, const MeshLoadOptions& option
     }
   }
   if (mesh.textures.empty()) mesh.uvs.clear();
+  for (auto& t : mesh.textures) {
+    const int longest = std::max(t.cols, t.rows);
+    if (options.max_texture_px > 0 && longest > options.max_texture_px) {
+      const double f = static_cast<double>(options.max_texture_px) / longest;
+      cv::resize(t, t, cv::Size(), f, f, cv::INTER_AREA);
+    }
+  }
   for (auto& n : mesh.normals) {
     const float len = n.norm();
     n = len > 1e-9F ? Eigen::Vector3f(n / len) : Eigen::Vector3f::UnitZ();
@@ -388,6 +395,18 @@ ObjectMesh load_mesh_file(const std::string& path, const MeshLoadOptions& option
       cell *= 1.3;
     }
   }
+  // Back faces may be culled when the winding agrees with the normals almost everywhere (a few slivers of a
+  // scanned mesh do not matter; a file wound the other way, or inconsistently, renders both sides).
+  int agree = 0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3f n = (mesh.vertices[static_cast<size_t>(t[1])] - mesh.vertices[static_cast<size_t>(t[0])])
+                                  .cross(mesh.vertices[static_cast<size_t>(t[2])] -
+                                         mesh.vertices[static_cast<size_t>(t[0])]);
+    const Eigen::Vector3f vn = mesh.normals[static_cast<size_t>(t[0])] + mesh.normals[static_cast<size_t>(t[1])] +
+                               mesh.normals[static_cast<size_t>(t[2])];
+    agree += n.dot(vn) > 0 ? 1 : 0;
+  }
+  mesh.closed = agree >= static_cast<int>(0.995 * static_cast<double>(mesh.triangles.size()));
   validate_mesh(mesh);
   return mesh;
 }

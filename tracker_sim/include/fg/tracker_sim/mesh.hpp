@@ -27,7 +27,7 @@ struct ObjectMesh {
   std::vector<int> triangle_material;      // one per triangle, index into materials
   std::vector<Material> materials;         // at least one
   std::vector<cv::Mat> textures;           // CV_8UC3 BGR images
-  bool closed = false;                     // watertight and consistently wound: back faces may be culled
+  bool closed = false;                     // consistently wound, normals outward: back faces may be culled
 
   // Radius of the smallest origin-centred sphere holding every vertex, m.
   [[nodiscard]] double bounding_radius() const;
@@ -61,6 +61,10 @@ struct MeshLoadOptions {
   std::string texture_path;
   // Albedo of untextured materials when the file names none (RGB 0..1); negative = keep the file's.
   Eigen::Vector3f default_colour{-1.0F, -1.0F, -1.0F};
+  // Textures are area-averaged down to this many pixels on their longer side: an object spanning ~100 px
+  // cannot resolve more, a camera integrates over each pixel's footprint (which this approximates), and a
+  // 2048 px texture costs cache misses on every lookup.
+  int max_texture_px = 512;
 };
 
 // Loads a mesh file through Assimp (OBJ, glTF, COLLADA, STL, PLY ...) with its diffuse/base-colour textures
