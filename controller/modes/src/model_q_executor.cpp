@@ -509,7 +509,7 @@ void ModelQExecutor::plan_square_in_grip() {
     *ok_since = -1;
     const double lim = cfg_.servo_rate * dt_;
     servo_d_ += std::clamp(cfg_.square_gain * e * dt_, -lim, lim);
-    servo_d_ = std::clamp(servo_d_, -0.3, 0.3);
+    servo_d_ = std::clamp(servo_d_, -cfg_.square_max_difference, cfg_.square_max_difference);
     set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
     return false;
   };
@@ -722,7 +722,9 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
         const double sg = std::copysign(1.0, res), dir = std::copysign(1.0, a);
         const double c1 = k * p + sg * b, c2 = (k + sg) * p - sg * b;
         double c = std::abs(c1 - land) <= std::abs(c2 - land) ? c1 : c2;
-        if ((c - now_res) * dir < 0.25 * std::abs(a)) c = (c == c1) ? c2 : c1;
+        // Progress counts from where this cycle started (the take may have squared the cube already).
+        const double start = now_res - done;
+        if ((c - start) * dir < 0.25 * std::abs(cycle_target_)) c = (c == c1) ? c2 : c1;
         a = c - now_res;
       }
     }
@@ -734,7 +736,8 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     const double depth = std::max(0.002, axle_light_z_ - (servo_start_com_.z() + pinch_drag_[1]));
     const double aa = std::clamp(a / swing_gain_, -2.0, 2.0);
     const double c = std::cos(aa);
-    const double rho = c > 0.05 ? std::clamp(depth / c, cfg_.swing_radius_min, cfg_.swing_radius) : cfg_.swing_radius;
+    const double rho = (c > 0.05 && !cfg_.swing_lower) ? std::clamp(depth / c, cfg_.swing_radius_min, cfg_.swing_radius)
+                                                         : cfg_.swing_radius;
     swing_asked_ = aa;
     swing_rho_ = rho;
     return Eigen::Vector2d(-rho * std::sin(aa), axle_light_z_ - rho * std::cos(aa) - pinch_drag_[1]);

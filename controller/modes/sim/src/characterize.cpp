@@ -199,7 +199,10 @@ void accumulate(const std::vector<StepRecord>& steps, Mode m, double* pos, doubl
     peak = std::max(peak, cum);
     back = std::max(back, peak - cum);
   }
-  *neg = std::max(*neg, std::max(-lo, back));
+  // Rotations: the run back from the peak counts as rotation in the negative direction. Translations:
+  // the position reached below the start.
+  const bool rot = m == Mode::kRotZ || m == Mode::kRotX;
+  *neg = std::max(*neg, rot ? std::max(-lo, back) : -lo);
 }
 
 Variation random_variation(std::mt19937_64& rng) {

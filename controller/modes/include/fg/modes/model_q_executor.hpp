@@ -53,9 +53,10 @@ struct GaitConfig {
   // Squaring a tilted cube in 3-4's grip before 1-2 let go (3-4 differential, 1-2 still pinching).
   double square_gain = 0.4;          // rad of 3-4 half-difference per (rad of tilt error * s)
   double square_tol = 0.07;          // rad
-  double landing_band = 0.38;        // rad (22 deg): roll landings stay this close to a square (3-4
+  double landing_band = 0.28;        // rad (16 deg): roll landings stay this close to a square (3-4
                                      // square a tilt of up to about 30 deg reliably; swings land +-6 deg)
   double square_timeout_s = 2.0;
+  double square_max_difference = 0.30;  // rad of 3-4 half-difference
   double square_accept = 0.21;       // rad left at the timeout that is still safe to let go with
   double pair_speed = 3.0;
   double pair_open_s = 0.35;         // time for the opened fingers to clear the object
@@ -108,6 +109,8 @@ struct GaitConfig {
   double swing_gain = 0.93;              // landed / asked swing angle, first guess (learned)
   double swing_gain_learn_rate = 0.3;
   double swing_radius_min = 0.003;       // m: closest the centre of mass is put to the axle
+  bool swing_lower = true;               // always swing from swing_radius (lowering by controlled slip
+                                         // when needed); false: from the depth it already hangs at
   double swing_timeout_s = 2.5;
   // Rest detection from the pose estimates.
   double rest_angular_speed = 0.30;      // rad/s

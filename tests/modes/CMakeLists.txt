@@ -1,0 +1,18 @@
+# modes tests: pure units of the mode library (pose history, angles, input validation) and short lockstep
+# runs of the executor on the simulated Model Q (grasp, a yaw step with and without a regrasp, roll steps,
+# y and z translation, no drop, bad inputs mid-run). Label: modes.
+add_executable(test_modes_units test_modes_units.cpp)
+target_link_libraries(test_modes_units PRIVATE fg::modes GTest::gtest_main)
+gtest_discover_tests(test_modes_units PROPERTIES LABELS modes DISCOVERY_TIMEOUT 60)
+
+if(TARGET fg_modes_sim)
+  add_executable(test_modes_sim test_modes_sim.cpp)
+  target_link_libraries(test_modes_sim PRIVATE fg::modes_sim GTest::gtest_main)
+  if(TARGET fg_assets)
+    add_dependencies(test_modes_sim fg_assets)
+  endif()
+  gtest_discover_tests(test_modes_sim PROPERTIES LABELS modes TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
+  add_test(NAME modes.mode_characterize.bad_flag COMMAND mode_characterize --object nothing --seed 1)
+  set_tests_properties(modes.mode_characterize.bad_flag PROPERTIES LABELS modes WILL_FAIL TRUE)
+endif()

@@ -1,0 +1,152 @@
+// Short lockstep runs of the Model Q mode executor on the simulated hand (1 kHz physics, 200 Hz servo
+// status, 60 Hz control, pose estimates with tracker-like noise and latency): the canonical grasp, yaw
+// steps with and without a regrasp, roll steps, y and z translation, and bad inputs mid-run. Every check
+// is on simulator truth.
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "fg/modes/sim_rig.hpp"
+
+namespace fg::modes {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Trial {
+  explicit Trial(uint64_t seed = 3) {
+    RigConfig rc;
+    rc.object = "cube";
+    rc.seed = seed;
+    rig = std::make_unique<SimRig>(rc);
+    ex = std::make_unique<ModelQExecutor>(rig->object_model(), GaitConfig{});
+  }
+  Eigen::Quaterniond q() const { return to_eigen(rig->sim().object_state().pose.orientation); }
+  Eigen::Vector3d p() const {
+    const auto s = rig->sim().object_state();
+    return {s.pose.position[0], s.pose.position[1], s.pose.position[2]};
+  }
+  std::unique_ptr<SimRig> rig;
+  std::unique_ptr<ModelQExecutor> ex;
+};
+
+void grasp(Trial& r) {
+  const StepResult g = r.rig->grasp(*r.ex);
+  ASSERT_EQ(g.status, Status::kDone) << g.failure;
+  ASSERT_FALSE(r.rig->sim().dropped());
+}
+
+TEST(ModesSim, CanonicalGraspSettlesUnderTheAxle) {
+  Trial r;
+  grasp(r);
+  EXPECT_EQ(r.ex->grasp_state(), GraspState::kPair);
+  EXPECT_TRUE(r.ex->settled());
+  // Centre of mass centred and a few mm below the pinch axle, orientation barely changed.
+  EXPECT_NEAR(r.p().y(), 0.0, 0.003);
+  EXPECT_LT(r.p().z(), r.ex->axle_z());
+  EXPECT_GT(r.p().z(), r.ex->axle_z() - 0.010);
+  EXPECT_LT(r.q().angularDistance(Eigen::Quaterniond::Identity()), 5 * kDeg);
+  r.rig->idle(*r.ex, 2.0);
+  EXPECT_FALSE(r.rig->sim().dropped());
+  EXPECT_GT(r.rig->sim().object_hand_contacts(), 0);
+}
+
+TEST(ModesSim, SmallYawStepIsThePalmStroke) {
+  Trial r;
+  grasp(r);
+  const Eigen::Quaterniond q0 = r.q();
+  const StepResult s = r.rig->act(*r.ex, {Mode::kRotZ, 5 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  const Eigen::Vector3d tw = relative_twists(r.q(), q0);
+  EXPECT_NEAR(tw.z(), 5 * kDeg, 2.5 * kDeg);
+  EXPECT_LT(std::hypot(tw.x(), tw.y()), 2 * kDeg);
+  EXPECT_EQ(r.ex->regrasps(), 0);
+}
+
+TEST(ModesSim, YawNinetyRegraspsBetweenThePairs) {
+  for (double sign : {1.0, -1.0}) {
+    Trial r(5);
+    grasp(r);
+    const Eigen::Quaterniond q0 = r.q();
+    const double t0 = r.rig->sim().time();
+    const StepResult s = r.rig->act(*r.ex, {Mode::kRotZ, sign * 90 * kDeg});
+    ASSERT_EQ(s.status, Status::kDone) << s.failure;
+    EXPECT_FALSE(r.rig->sim().dropped());
+    EXPECT_EQ(r.ex->regrasps(), 1);
+    EXPECT_NEAR(relative_twists(r.q(), q0).z(), sign * 90 * kDeg, 10 * kDeg);
+    EXPECT_LE(r.rig->sim().time() - t0, 6.0);
+  }
+}
+
+TEST(ModesSim, RollNinetyBySwingAndSmallRoll) {
+  Trial r(7);
+  grasp(r);
+  Eigen::Quaterniond q0 = r.q();
+  StepResult s = r.rig->act(*r.ex, {Mode::kRotX, 90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_FALSE(r.rig->sim().dropped());
+  EXPECT_EQ(r.ex->swings(), 1);
+  Eigen::Vector3d tw = relative_twists(r.q(), q0);
+  EXPECT_NEAR(tw.x(), 90 * kDeg, 20 * kDeg);
+  EXPECT_LT(std::hypot(tw.y(), tw.z()), 5 * kDeg);
+  // A 15 deg roll from the canonical grasp.
+  Trial r2(8);
+  grasp(r2);
+  q0 = r2.q();
+  s = r2.rig->act(*r2.ex, {Mode::kRotX, -15 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_NEAR(relative_twists(r2.q(), q0).x(), -15 * kDeg, 7.5 * kDeg);
+  EXPECT_FALSE(r2.rig->sim().dropped());
+}
+
+TEST(ModesSim, TranslationsInYAndZ) {
+  Trial r(9);
+  grasp(r);
+  Eigen::Vector3d p0 = r.p();
+  StepResult s = r.rig->act(*r.ex, {Mode::kTransY, 0.005});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_NEAR(r.p().y() - p0.y(), 0.005, 0.0025);
+  p0 = r.p();
+  s = r.rig->act(*r.ex, {Mode::kTransZ, 0.005});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_NEAR(r.p().z() - p0.z(), 0.005, 0.0025);
+  p0 = r.p();
+  s = r.rig->act(*r.ex, {Mode::kTransZ, -0.008});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_LT(r.p().z() - p0.z(), -0.004);
+  EXPECT_FALSE(r.rig->sim().dropped());
+  // A rotation afterwards settles the object back under the axle first.
+  s = r.rig->act(*r.ex, {Mode::kRotZ, 10 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_TRUE(r.ex->settled());
+  EXPECT_FALSE(r.rig->sim().dropped());
+}
+
+TEST(ModesSim, BadInputsMidRunAreCountedAndTheGraspHolds) {
+  Trial r(11);
+  grasp(r);
+  // An invalid action is refused at once and the grasp holds.
+  StepResult s = r.rig->act(*r.ex, {Mode::kRotX, std::numeric_limits<double>::quiet_NaN()});
+  EXPECT_EQ(s.status, Status::kFailed);
+  EXPECT_NE(s.failure.find("invalid action"), std::string::npos);
+  // NaN pose estimates during a yaw stroke are rejected; the stroke completes from the good ones.
+  const Eigen::Quaterniond q0 = r.q();
+  r.ex->begin_action({Mode::kRotZ, 20 * kDeg}, r.rig->utime(), r.rig->estimate(), r.rig->status());
+  PoseEstimate bad = r.rig->estimate();
+  bad.position.x() = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 10; ++i) {
+    bad.capture_utime = r.rig->utime() + 1;
+    r.ex->step(r.rig->utime() + 1000, bad, r.rig->status());
+  }
+  s = r.rig->run(*r.ex, 10.0);
+  EXPECT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_GE(r.ex->rejects().bad_pose, 10);
+  EXPECT_NEAR(relative_twists(r.q(), q0).z(), 20 * kDeg, 3 * kDeg);
+  r.rig->idle(*r.ex, 1.0);
+  EXPECT_FALSE(r.rig->sim().dropped());
+}
+
+}  // namespace
+}  // namespace fg::modes

@@ -1,0 +1,162 @@
+// Pure units of the mode library: pose history statistics, twist and wrap helpers, and the executor's
+// handling of bad inputs (no simulator involved).
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "fg/modes/model_q_executor.hpp"
+#include "fg/modes/model_q_modes.hpp"
+#include "fg/modes/pose_tracker.hpp"
+
+namespace fg::modes {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+PoseEstimate pose_at(int64_t t, const Eigen::Vector3d& p, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  PoseEstimate e;
+  e.capture_utime = t;
+  e.position = p;
+  e.orientation = q;
+  e.quality = 0.9;
+  e.valid = true;
+  return e;
+}
+
+MotorStatus motors_ok() {
+  MotorStatus m;
+  m.utime = 1;
+  m.driver_ok = true;
+  return m;
+}
+
+bool finite(const MotorCommand& c) {
+  for (int i = 0; i < kNumMotors; ++i) {
+    if (!std::isfinite(c.goal_position[i]) || !std::isfinite(c.current_limit[i]) || !std::isfinite(c.profile_velocity[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST(PoseHistory, MeansVelocityAndOrder) {
+  PoseHistory h(10);
+  for (int i = 0; i < 20; ++i) {
+    PoseSample s;
+    s.utime = 1000000 + i * 16667;
+    s.com = Eigen::Vector3d(0.0, 0.0, -0.1 - 0.01 * i * 0.016667);  // falling at 10 mm/s
+    EXPECT_TRUE(h.add(s));
+  }
+  EXPECT_EQ(h.size(), 10u);
+  PoseSample stale;
+  stale.utime = 1000000;
+  EXPECT_FALSE(h.add(stale));  // older than the newest: ignored
+  EXPECT_NEAR(h.com_velocity(200000).z(), -0.010, 1e-6);
+  EXPECT_NEAR(h.linear_speed(100000), 0.010, 1e-4);
+  EXPECT_EQ(h.count_since(h.newest_utime() - 2 * 16667), 3u);
+  const Eigen::Vector3d m = h.mean_com(2);
+  EXPECT_NEAR(m.z(), 0.5 * (h.latest().com.z() + (h.latest().com.z() + 0.01 * 0.016667)), 1e-9);
+}
+
+TEST(PoseHistory, OrientationMeanIgnoresQuaternionSign) {
+  PoseHistory h;
+  PoseSample a, b;
+  a.utime = 1;
+  a.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()));
+  b.utime = 2;
+  b.orientation.coeffs() = -Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())).coeffs();
+  h.add(a);
+  h.add(b);
+  EXPECT_NEAR(twist_angle(h.mean_orientation(2), Eigen::Vector3d::UnitZ()), 0.3, 1e-3);
+}
+
+TEST(Angles, TwistAndWrap) {
+  const Eigen::Quaterniond rz(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond rx(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(twist_angle(rz, Eigen::Vector3d::UnitZ()), 0.7, 1e-12);
+  EXPECT_NEAR(twist_angle(rz, Eigen::Vector3d::UnitX()), 0.0, 1e-12);
+  EXPECT_NEAR(twist_angle(rx, Eigen::Vector3d::UnitX()), -1.2, 1e-12);
+  EXPECT_NEAR(wrap_pi(3 * M_PI / 2), -M_PI / 2, 1e-12);
+  EXPECT_NEAR(wrap_quarter(50 * M_PI / 180), -40 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(wrap_quarter(-30 * M_PI / 180), -30 * M_PI / 180, 1e-12);
+}
+
+TEST(Executor, RejectsActionsBeforeAGraspAndBadActions) {
+  ModelQExecutor ex;
+  const MotorStatus m = motors_ok();
+  const PoseEstimate p = pose_at(1000, Eigen::Vector3d(0, 0, -0.127));
+  ex.begin_action({Mode::kRotZ, 0.1}, 1000, p, m);
+  StepResult r = ex.step(17000, p, m);
+  EXPECT_EQ(r.status, Status::kFailed);
+  EXPECT_NE(r.failure.find("begin_grasp"), std::string::npos) << r.failure;
+  EXPECT_TRUE(finite(r.command));
+
+  const Action bad[] = {{Mode::kNone, 0.1}, {static_cast<Mode>(9), 0.1}, {Mode::kRotX, kNaN},
+                        {Mode::kRotZ, 100.0}, {Mode::kTransY, 0.5}};
+  int64_t t = 20000;
+  for (const Action& a : bad) {
+    ex.begin_action(a, t, p, m);
+    r = ex.step(t += 16667, p, m);
+    EXPECT_EQ(r.status, Status::kFailed);
+    EXPECT_NE(r.failure.find("invalid action"), std::string::npos) << r.failure;
+    EXPECT_TRUE(finite(r.command));
+    EXPECT_FALSE(ex.busy());
+  }
+  EXPECT_EQ(ex.rejects().bad_action, 6);
+}
+
+TEST(Executor, CountsBadPosesAndStatusAndFailsSafelyWithoutPoses) {
+  ModelQExecutor ex;
+  MotorStatus m = motors_ok();
+  PoseEstimate p = pose_at(1000, Eigen::Vector3d(0, 0, -0.13));
+  ex.begin_grasp(1000, p, m);
+  StepResult r = ex.step(17667, p, m);
+  EXPECT_EQ(r.status, Status::kRunning);
+  // 3-4 start closing on the object: their goals move toward flexion.
+  EXPECT_GT(r.command.goal_position[1], 0.5);
+  EXPECT_GT(r.command.goal_position[2], 0.5);
+  PoseEstimate nan_pose = pose_at(34000, Eigen::Vector3d(kNaN, 0, 0));
+  PoseEstimate bad_quat = pose_at(35000, Eigen::Vector3d(0, 0, -0.13));
+  bad_quat.orientation.coeffs() << 0.0, 0.0, 0.0, 3.0;
+  MotorStatus nan_status = m;
+  nan_status.position[0] = kNaN;
+  int64_t t = 34333;
+  r = ex.step(t, nan_pose, nan_status);
+  r = ex.step(t += 16667, bad_quat, m);
+  EXPECT_EQ(ex.rejects().bad_pose, 2);
+  EXPECT_EQ(ex.rejects().bad_status, 1);
+  EXPECT_TRUE(finite(r.command));
+  // No valid estimate for longer than the timeout: the grasp fails, the command stays finite (hold).
+  PoseEstimate lost = p;
+  lost.valid = false;
+  while (t < 3000000 && r.status == Status::kRunning) r = ex.step(t += 16667, lost, m);
+  EXPECT_EQ(r.status, Status::kFailed);
+  EXPECT_NE(r.failure.find("no valid pose"), std::string::npos) << r.failure;
+  EXPECT_TRUE(finite(r.command));
+  EXPECT_TRUE(finite(ex.hold(m)));
+}
+
+TEST(Executor, StopsWhenTheDriverIsNotOk) {
+  ModelQExecutor ex;
+  MotorStatus m = motors_ok();
+  const PoseEstimate p = pose_at(1000, Eigen::Vector3d(0, 0, -0.13));
+  ex.begin_grasp(1000, p, m);
+  m.driver_ok = false;
+  const StepResult r = ex.step(17667, pose_at(17000, p.position), m);
+  EXPECT_EQ(r.status, Status::kFailed);
+  EXPECT_NE(r.failure.find("driver"), std::string::npos);
+}
+
+TEST(Factory, MakesAnExecutorPerObject) {
+  ModelQModesConfig c;
+  c.object = object_model_for("cube");
+  EXPECT_NEAR(c.object.yaw_period, M_PI / 2, 1e-12);
+  EXPECT_EQ(object_model_for("sphere").yaw_period, 0.0);
+  auto ex = make_model_q_executor(c);
+  ASSERT_NE(ex, nullptr);
+  EXPECT_EQ(ex->regrasps(), 0);
+}
+
+}  // namespace
+}  // namespace fg::modes
