@@ -37,6 +37,7 @@ target_link_libraries(fg_sim_assets PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
 add_executable(make_assets apps/make_assets_main.cpp)
 target_link_libraries(make_assets PRIVATE fg_sim_assets CLI11::CLI11)
 
+set(FG_ASSIMP_MODELS_DIR /usr/share/assimp/models CACHE PATH "Debian assimp-testmodels directory (truck, duck)")
 set(FG_BUNNY_VERSION 1.0.1)
 set(FG_NPM_PREFIX ${CMAKE_BINARY_DIR}/npm)
 set(FG_BUNNY_MODULE ${FG_NPM_PREFIX}/node_modules/bunny/index.js)
@@ -53,7 +54,7 @@ set(FG_ASSETS_STAMP ${FG_SIM_MODELS_DIR}/assets/objects.json)
 add_custom_command(
   OUTPUT ${FG_ASSETS_STAMP}
   COMMAND make_assets --out ${FG_SIM_MODELS_DIR} --models-src ${FG_SOURCE_DIR}/models
-          --bunny-module ${FG_BUNNY_MODULE} --optional bunny
+          --assimp-models ${FG_ASSIMP_MODELS_DIR} --bunny-module ${FG_BUNNY_MODULE} --optional bunny
   DEPENDS make_assets ${FG_MODEL_XML} ${FG_BUNNY_MODULE}
   COMMENT "Building simulation assets into ${FG_SIM_MODELS_DIR}"
   VERBATIM)
