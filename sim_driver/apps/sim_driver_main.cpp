@@ -63,6 +63,9 @@ int do_main(int argc, char** argv) {
     fg::sim::parse_participants(cfg.participants);
     if (cfg.status_rate < 10.0 || cfg.status_rate > 1000.0) throw std::invalid_argument("status_rate not in [10, 1000] Hz");
     if (cfg.watchdog <= 0.0) throw std::invalid_argument("watchdog must be > 0 s");
+    if (!fg::sim::is_object_name(cfg.object)) {
+      throw std::invalid_argument("unknown object '" + cfg.object + "' (cube, sphere, truck, duck, bunny)");
+    }
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::exception& e) {
