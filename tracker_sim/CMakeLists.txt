@@ -53,3 +53,10 @@ if(TARGET fg::common AND TARGET fg::lcmtypes)
     add_dependencies(tracker_sim fg_assets)
   endif()
 endif()
+
+# Per-frame cost figures (Google Benchmark).
+if(TARGET benchmark::benchmark)
+  add_executable(tracker_microbench bench/tracker_microbench.cpp)
+  target_link_libraries(tracker_microbench PRIVATE fg_tracker benchmark::benchmark)
+  target_compile_definitions(tracker_microbench PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")
+endif()

@@ -10,6 +10,7 @@ void ZBuffer::reset(const PinholeCamera& cam, const cv::Rect& roi) {
   if (depth_.rows != cam.height || depth_.cols != cam.width) {
     depth_.create(cam.height, cam.width);
     id_.create(cam.height, cam.width);
+    bary_.create(cam.height, cam.width);
     depth_.setTo(kEmptyDepth);
     id_.setTo(-1);
   } else if (roi_.area() > 0) {
@@ -75,6 +76,7 @@ int ZBuffer::draw(const std::vector<Eigen::Vector3f>& V, const std::vector<Eigen
       float w1 = ((c.x() - fx0) * (a.y() - fy0) - (c.y() - fy0) * (a.x() - fx0)) * inv_area;
       float* drow = depth_.ptr<float>(y);
       int* irow = id_.ptr<int>(y);
+      cv::Vec2f* brow = bary_.ptr<cv::Vec2f>(y);
       for (int x = x0; x <= x1; ++x, w0 += e0x, w1 += e1x) {
         const float w2 = 1.0F - w0 - w1;
         if (w0 < eps || w1 < eps || w2 < eps) continue;
@@ -83,6 +85,7 @@ int ZBuffer::draw(const std::vector<Eigen::Vector3f>& V, const std::vector<Eigen
         if (z < drow[x]) {
           drow[x] = z;
           irow[x] = tri_id;
+          brow[x] = cv::Vec2f(w1 * b.z() * z, w2 * c.z() * z);
         }
       }
     }

@@ -161,20 +161,6 @@ double SyntheticD415::axial_sigma(double z) const {
   return z * z * cfg_.subpixel / (cam_.fx * cfg_.baseline_m);
 }
 
-float SyntheticD415::uniform() {
-  rng_ ^= rng_ >> 12;
-  rng_ ^= rng_ << 25;
-  rng_ ^= rng_ >> 27;
-  return static_cast<float>((rng_ * 0x2545F4914F6CDD1DULL) >> 40) * (1.0F / 16777216.0F);
-}
-
-float SyntheticD415::gaussian() {
-  rng_ ^= rng_ >> 12;
-  rng_ ^= rng_ << 25;
-  rng_ ^= rng_ >> 27;
-  return normal_table_[static_cast<size_t>((rng_ * 0x2545F4914F6CDD1DULL) >> 48)];
-}
-
 bool SyntheticD415::object_in_view(const Eigen::Isometry3d& object_pose_H) const {
   const Eigen::Vector3d c = T_C_H_ * object_pose_H.translation();
   return !sphere_roi(cam_, c, mesh_.bounding_radius(), 0).empty();
@@ -197,6 +183,13 @@ void SyntheticD415::tessellate(const Occluder& o, const Eigen::Isometry3f& T_C_G
   for (size_t i = 0; i < t.dir.size(); ++i)
     m.vertices_C[i] = T_C_G * Eigen::Vector3f(scale.cwiseProduct(t.dir[i]) + t.sign[i] * half * Eigen::Vector3f::UnitZ());
   m.triangles = t.tris;
+  m.normals_C.resize(t.tris.size());
+  for (size_t i = 0; i < t.tris.size(); ++i) {
+    const Eigen::Vector3f& a = m.vertices_C[static_cast<size_t>(t.tris[i][0])];
+    m.normals_C[i] = (m.vertices_C[static_cast<size_t>(t.tris[i][1])] - a)
+                         .cross(m.vertices_C[static_cast<size_t>(t.tris[i][2])] - a)
+                         .normalized();
+  }
   m.colour = o.colour;
 }
 
@@ -250,6 +243,10 @@ CaptureStats SyntheticD415::capture(const SceneTruth& truth, const cv::Rect& roi
   const auto diffuse = static_cast<float>(cfg_.diffuse);
   const auto key = static_cast<float>(cfg_.key_light);
   const auto cnoise = static_cast<float>(cfg_.colour_noise);
+  const auto cxf = static_cast<float>(cam_.cx);
+  const auto cyf = static_cast<float>(cam_.cy);
+  const auto inv_fx = static_cast<float>(1.0 / cam_.fx);
+  const auto inv_fy = static_cast<float>(1.0 / cam_.fy);
   for (int y = roi.y; y < roi.y + roi.height; ++y) {
     const float* zrow = zbuf_.depth().ptr<float>(y);
     const int* irow = zbuf_.id().ptr<int>(y);
@@ -271,10 +268,8 @@ CaptureStats SyntheticD415::capture(const SceneTruth& truth, const cv::Rect& roi
         z = zrow[x];
         if (item == 0) {
           const Eigen::Vector3i& t = mesh_.triangles[static_cast<size_t>(tri)];
-          const Eigen::Vector3f b = pixel_barycentric(cam_, static_cast<float>(x), static_cast<float>(y),
-                                                      object_C_[static_cast<size_t>(t[0])],
-                                                      object_C_[static_cast<size_t>(t[1])],
-                                                      object_C_[static_cast<size_t>(t[2])]);
+          const cv::Vec2f bw = zbuf_.bary()(y, x);
+          const Eigen::Vector3f b(1.0F - bw[0] - bw[1], bw[0], bw[1]);
           albedo = mesh_.albedo(tri, b[0], b[1], b[2]);
           n = (b[0] * object_normals_C_[static_cast<size_t>(t[0])] + b[1] * object_normals_C_[static_cast<size_t>(t[1])] +
                b[2] * object_normals_C_[static_cast<size_t>(t[2])])
@@ -282,16 +277,14 @@ CaptureStats SyntheticD415::capture(const SceneTruth& truth, const cv::Rect& roi
           ++stats.object_pixels;
         } else {
           const OccluderMesh& m = occluder_meshes_[static_cast<size_t>(item - 1)];
-          const Eigen::Vector3i& t = m.triangles[static_cast<size_t>(tri)];
-          const Eigen::Vector3f& a = m.vertices_C[static_cast<size_t>(t[0])];
-          n = (m.vertices_C[static_cast<size_t>(t[1])] - a).cross(m.vertices_C[static_cast<size_t>(t[2])] - a).normalized();
+          n = m.normals_C[static_cast<size_t>(tri)];
           albedo = m.colour;
           ++stats.occluder_pixels;
         }
       }
-      const Eigen::Vector3f ray = Eigen::Vector3f(static_cast<float>((x - cam_.cx) / cam_.fx),
-                                                  static_cast<float>((y - cam_.cy) / cam_.fy), 1.0F)
-                                      .normalized();
+      const float rx = (static_cast<float>(x) - cxf) * inv_fx;
+      const float ry = (static_cast<float>(y) - cyf) * inv_fy;
+      const Eigen::Vector3f ray = Eigen::Vector3f(rx, ry, 1.0F) * (1.0F / std::sqrt(rx * rx + ry * ry + 1.0F));
       float cosv = n.dot(ray);
       if (cosv > 0) {  // normal facing away (interpolation or thin surface): face it toward the camera
         n = -n;
@@ -350,8 +343,7 @@ CaptureStats SyntheticD415::capture(const SceneTruth& truth, const cv::Rect& roi
         continue;
       }
       const float zn = z + noise_k * z * z * gaussian();
-      const float mm = std::round(zn * 1000.0F);
-      drow[c] = static_cast<uint16_t>(std::clamp(mm, 1.0F, 65535.0F));
+      drow[c] = static_cast<uint16_t>(std::clamp(zn * 1000.0F + 0.5F, 1.0F, 65535.0F));  // round to 1 mm
     }
   }
   return stats;

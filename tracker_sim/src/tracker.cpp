@@ -230,9 +230,8 @@ void PoseTracker::sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& r
       if (id < 0) continue;
       const int tri = id & kTriangleMask;
       const Eigen::Vector3i& t = mesh_.triangles[static_cast<size_t>(tri)];
-      const Eigen::Vector3f b =
-          pixel_barycentric(cam_, static_cast<float>(x), static_cast<float>(y), verts_C_[static_cast<size_t>(t[0])],
-                            verts_C_[static_cast<size_t>(t[1])], verts_C_[static_cast<size_t>(t[2])]);
+      const cv::Vec2f bw = zbuf_.bary()(y, x);
+      const Eigen::Vector3f b(1.0F - bw[0] - bw[1], bw[0], bw[1]);
       Sample s;
       s.p_O = b[0] * mesh_.vertices[static_cast<size_t>(t[0])] + b[1] * mesh_.vertices[static_cast<size_t>(t[1])] +
               b[2] * mesh_.vertices[static_cast<size_t>(t[2])];

@@ -36,12 +36,16 @@ class ZBuffer {
   // Full-image matrices; only pixels inside roi() are meaningful.
   [[nodiscard]] const cv::Mat1f& depth() const { return depth_; }  // m, kEmptyDepth = nothing drawn
   [[nodiscard]] const cv::Mat1i& id() const { return id_; }        // -1 = nothing drawn
+  // Perspective-correct barycentric weights (b1, b2) of the drawn triangle's 2nd and 3rd vertex per pixel
+  // (b0 = 1 - b1 - b2): what deferred shading needs, computed once when the depth test passes.
+  [[nodiscard]] const cv::Mat2f& bary() const { return bary_; }
 
  private:
   PinholeCamera cam_;
   cv::Rect roi_;
   cv::Mat1f depth_;
   cv::Mat1i id_;
+  cv::Mat2f bary_;
   std::vector<Eigen::Vector3f> screen_;  // x, y (px), 1/z per vertex
 };
 

@@ -100,8 +100,15 @@ class SyntheticD415 {
 
  private:
   void tessellate(const Occluder& o, const Eigen::Isometry3f& T_C_G);
-  float gaussian();
-  float uniform();
+  // xorshift64*: per-pixel random numbers must cost a few ns (inlined here for that reason).
+  uint64_t next_random() {
+    rng_ ^= rng_ >> 12;
+    rng_ ^= rng_ << 25;
+    rng_ ^= rng_ >> 27;
+    return rng_ * 0x2545F4914F6CDD1DULL;
+  }
+  float uniform() { return static_cast<float>(next_random() >> 40) * (1.0F / 16777216.0F); }
+  float gaussian() { return normal_table_[static_cast<size_t>(next_random() >> 48)]; }
 
   ObjectMesh mesh_;
   D415Config cfg_;
@@ -117,6 +124,7 @@ class SyntheticD415 {
   struct OccluderMesh {
     std::vector<Eigen::Vector3f> vertices_C;
     std::vector<Eigen::Vector3i> triangles;
+    std::vector<Eigen::Vector3f> normals_C;  // per triangle
     Eigen::Vector3f colour;
   };
   std::vector<OccluderMesh> occluder_meshes_;
