@@ -138,6 +138,8 @@ void DriverNode::update_health() {
 void DriverNode::tick(int64_t stack_utime) {
   apply_watchdog();
   if (sim_utime_ >= next_status_utime_) {
+    status_times_.push_back(stack_utime);
+    while (!status_times_.empty() && status_times_.front() <= stack_utime - 1000000) status_times_.pop_front();
     bus_.publish(channels::kHandStatus, make_status(stack_utime));
     bus_.publish(channels::kSimTruth, make_truth());
     ++status_seq_;
@@ -170,7 +172,9 @@ fglcm::hand_status_t DriverNode::make_status(int64_t stack_utime) const {
   s.commands_rejected = commands_rejected();
   s.commands_clamped = commands_clamped();
   s.bus_errors = sim_.divergences();
-  s.bus_rate_hz = 1e6 / static_cast<double>(period_us_);
+  // Statuses over the last second of stack time (this one included); nominal until a second has passed.
+  const bool full_second = !status_times_.empty() && status_times_.back() - status_times_.front() >= 900000;
+  s.bus_rate_hz = full_second ? static_cast<double>(status_times_.size()) : 1e6 / static_cast<double>(period_us_);
   return s;
 }
 

@@ -136,6 +136,7 @@ TEST(DriverNode, LockstepTicksTheControllerAtExactFrameTimesAndStatusAt200Hz) {
   EXPECT_GT(last.last_command_seq, 100);
   EXPECT_EQ(last.commands_rejected, 0);
   EXPECT_EQ(last.commands_clamped, 0);
+  EXPECT_NEAR(last.bus_rate_hz, 200.0, 1.0);
   // The rotary-pair spool stalled on the cube at its current limit; the palm holds at 0.
   EXPECT_GT(last.present_position[kMotorRotaryPair], 0.2);
   EXPECT_NEAR(last.present_current[kMotorRotaryPair], grasp_params("cube").rotary_current, 0.05);

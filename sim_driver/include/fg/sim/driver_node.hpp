@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -102,6 +103,7 @@ class DriverNode {
   int64_t perturbations_rejected_ = 0;
   double rtf_ = 0.0;
   std::string dropped_participant_;
+  std::deque<int64_t> status_times_;  // stack times of the statuses of the last second
 };
 
 }  // namespace fg::sim
