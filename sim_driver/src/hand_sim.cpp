@@ -1,6 +1,7 @@
 #include "fg/sim/hand_sim.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>

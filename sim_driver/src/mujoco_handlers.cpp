@@ -16,8 +16,8 @@ void on_error(const char* msg) {
   std::fprintf(stderr, "[sim] FATAL MuJoCo error: %s\n", msg);
   std::fflush(stderr);
   std::fflush(stdout);
-  // MuJoCo's error callback must not return; quick_exit skips static destructors that could touch a
-  // half-built model.
+  // MuJoCo's error callback must not return; _Exit skips static destructors that could touch a
+  // half-built model (stdout/stderr are flushed above).
   std::_Exit(kMujocoErrorExitCode);
 }
 
