@@ -9,10 +9,14 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <random>
 
 #include "fg/common/bus.hpp"
 #include "fg/common/clock.hpp"
 #include "fg/common/config.hpp"
+#include "fg/common/cube_faces.hpp"
+#include "fg/common/validate.hpp"
 #include "fg/common/lockstep.hpp"
 #include "fg/common/log.hpp"
 #include "fg/common/shutdown.hpp"
@@ -35,7 +39,28 @@ struct Config {
   double pedestal_delay = 1.5;      // s after the first command before the stand is lowered, < 0 never
   double startup_timeout = 60.0;    // s (wall) to wait for lockstep participants' first ack
   double ack_timeout = 5.0;         // s (wall) to wait for an ack later
+  std::string start;                // initial orientation: cube face A-F or w,x,y,z ("" = the scene's)
+  int64_t seed = 0;                 // 0: exact placement; else a seeded offset of it (see below)
+  double seed_deg = 2.0;            // largest seeded orientation offset, deg
+  double seed_mm = 1.0;             // largest seeded position offset (x, y), mm
 };
+
+// The initial orientation named by --start: a cube face (fg/common/cube_faces.hpp) or a unit quaternion.
+fg::sim::Quat parse_start(const std::string& text) {
+  Eigen::Quaterniond q;
+  if (text.size() == 1) {
+    const auto face = fg::cube_face_index(text[0]);
+    if (!face) throw std::invalid_argument("--start '" + text + "': a face must be one of A-F");
+    q = fg::cube_face_orientation(*face);
+  } else {
+    double v[4];
+    if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3]) != 4 || !fg::all_finite(v, 4) ||
+        !fg::is_unit_quaternion(v))
+      throw std::invalid_argument("--start '" + text + "': expected a face A-F or a unit quaternion w,x,y,z");
+    q = Eigen::Quaterniond(v[0], v[1], v[2], v[3]).normalized();
+  }
+  return {q.w(), q.x(), q.y(), q.z()};
+}
 
 int do_main(int argc, char** argv) {
   fg::log::set_process_name("sim_driver");
@@ -54,6 +79,10 @@ int do_main(int argc, char** argv) {
   bind.add("pedestal_delay", &cfg.pedestal_delay, "time after the first command before the stand is lowered, s (<0 never)");
   bind.add("startup_timeout", &cfg.startup_timeout, "lockstep: wall time to wait for the participants' first ack, s");
   bind.add("ack_timeout", &cfg.ack_timeout, "lockstep: wall time to wait for an ack, s");
+  bind.add("start", &cfg.start, "initial orientation: cube face A-F or w,x,y,z (default: the scene's)");
+  bind.add("seed", &cfg.seed, "0: exact initial placement; else offsets it by a seeded random rotation and shift");
+  bind.add("seed_deg", &cfg.seed_deg, "largest seeded orientation offset, deg");
+  bind.add("seed_mm", &cfg.seed_mm, "largest seeded x/y position offset, mm");
   bind.add_to_cli(app);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or udpm ttl=0)");
   try {
@@ -87,6 +116,33 @@ int do_main(int argc, char** argv) {
     return 3;
   }
   if (!sim->load_warning().empty()) FG_LOG_WARN("model warning: %s", sim->load_warning().c_str());
+  // Initial placement (the only pose write besides a reset): --start, offset by --seed.
+  try {
+    if (!cfg.start.empty() || cfg.seed != 0) {
+      fg::sim::Pose pose;
+      const auto st = sim->object_state();
+      pose.position = st.pose.position;
+      pose.orientation = cfg.start.empty() ? st.pose.orientation : parse_start(cfg.start);
+      if (cfg.seed != 0) {
+        std::mt19937_64 rng(static_cast<uint64_t>(cfg.seed));
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+        const double angle = u(rng) * cfg.seed_deg * M_PI / 180.0;
+        const Eigen::Quaterniond q0(pose.orientation[0], pose.orientation[1], pose.orientation[2], pose.orientation[3]);
+        const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)) * q0;
+        pose.orientation = {q.w(), q.x(), q.y(), q.z()};
+        pose.position[0] += u(rng) * cfg.seed_mm * 1e-3;
+        pose.position[1] += u(rng) * cfg.seed_mm * 1e-3;
+        FG_LOG_INFO("seed %lld: placement offset %.2f deg, (%.2f, %.2f) mm", static_cast<long long>(cfg.seed),
+                    angle * 180.0 / M_PI, (pose.position[0] - st.pose.position[0]) * 1e3,
+                    (pose.position[1] - st.pose.position[1]) * 1e3);
+      }
+      sim->place_object(pose);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim_driver: %s\n", e.what());
+    return 2;
+  }
   std::unique_ptr<fg::Bus> bus;
   try {
     bus = std::make_unique<fg::Bus>(lcm_url);

@@ -53,6 +53,7 @@ LoopReport run_realtime(Bus& bus, DriverNode& node, double status_rate_hz, const
     }
     target -= target % dt_us;
     node.advance_to(target);
+    node.set_overruns(loop.overruns());
     node.tick(wall_utime());
     ++rep.ticks;
     const double elapsed = std::chrono::duration<double>(Clock::now() - rtf_wall).count();

@@ -132,7 +132,7 @@ void DriverNode::update_health() {
     health_.ok();
   }
   health_.set_counts(commands_.accepted() + perturb_sub_.accepted(), commands_rejected() + perturbations_rejected(),
-                     0);
+                     overruns_);
 }
 
 void DriverNode::tick(int64_t stack_utime) {

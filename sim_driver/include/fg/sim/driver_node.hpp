@@ -60,6 +60,7 @@ class DriverNode {
   int64_t next_status_utime() const { return next_status_utime_; }
 
   void set_realtime_factor(double rtf) { rtf_ = rtf; }
+  void set_overruns(int64_t n) { overruns_ = n; }
   // Marks a lockstep participant dropped (HEALTH fault).
   void participant_dropped(const std::string& name);
 
@@ -102,6 +103,7 @@ class DriverNode {
   int64_t perturbations_applied_ = 0;
   int64_t perturbations_rejected_ = 0;
   double rtf_ = 0.0;
+  int64_t overruns_ = 0;
   std::string dropped_participant_;
   std::deque<int64_t> status_times_;  // stack times of the statuses of the last second
 };
