@@ -407,6 +407,8 @@ void ModelQExecutor::plan_close_fingers(double squeeze) {
 }
 
 void ModelQExecutor::plan_open_pair() {
+  // (Only with the palm at zero: 3-4's differential turns the object about the pinch axle, which lies
+  // along hand x only then; the tilt is measured about hand x.)
   if (plan_grasp_ == GraspState::kBoth && object_.yaw_period > 0.0) {
     // 3-4's moderate-friction pads, touching well above the centre of mass, cannot hold a cube tilted
     // about x: near 45 deg they wedge it down and out. While 1-2 still pinch (the axle is free in
@@ -490,6 +492,7 @@ void ModelQExecutor::plan_square_in_grip() {
     *goal = 0.0;  // the nearest square (roll landings keep clear of the middle, see plan_roll_cycle)
   };
   ph.tick = [this, goal, ok_since] {
+    if (std::abs(palm()) > 0.05) return true;  // palm turned (yaw hand-over): not about hand x, skip
     if (!have_pose()) return false;
     double r = roll_residual();
     if (std::abs(*goal) > 0.0 && std::copysign(1.0, r) != std::copysign(1.0, *goal) && std::abs(r) > 0.3) {
@@ -665,7 +668,11 @@ void ModelQExecutor::plan_settle() {
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
   plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol, true, false);
   plan_close_pair(cfg_.pair_current);
-  plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+  if (cfg_.settle_release_slow) {
+    plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+  } else {
+    plan_open_fingers(cfg_.finger_open_speed);
+  }
   plan_wait_rest("settle: rest", 0.1, 1.0);
   Phase mark;
   mark.name = "settled";
@@ -682,10 +689,16 @@ void ModelQExecutor::plan_yaw_regrasp() {
   plan_close_fingers(cfg_.finger_regrasp_squeeze);
   plan_open_pair();
   plan_wait_rest("yaw: slip to square", 0.15, 1.0);
-  plan_palm([this] { return yaw_residual(); }, "yaw: palm back");
+  // The palm comes back to the object's yaw residual (1-2 pinch squarely); optionally to zero (1-2 then
+  // pinch a few degrees off square, holding by friction; tried, it did not reduce the drift along x).
+  plan_palm([this] { return cfg_.regrasp_palm_to_residual ? yaw_residual() : 0.0; }, "yaw: palm back");
   plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol, true, false);
   plan_close_pair(cfg_.pair_current);
-  plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+  if (cfg_.settle_release_slow) {
+    plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+  } else {
+    plan_open_fingers(cfg_.finger_open_speed);
+  }
   plan_wait_rest("yaw: rest", 0.1, 1.0);
   Phase mark;
   mark.name = "yaw: regrasped";

@@ -250,11 +250,15 @@ void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
     std::vector<std::pair<Mode, double>> seq;
   };
   std::vector<Block> blocks;
+  // Yaw: each direction from a fresh canonical grasp (the pinch drifts along its axle by a few mm per
+  // regrasp; five regrasps one way are within what the grasp tolerates, ten in a row are not always).
   {
-    Block b{"yaw 5 x +90 then 5 x -90", {}};
+    Block b{"yaw 5 x +90", {}};
     for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotZ, d90);
-    for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotZ, -d90);
     blocks.push_back(b);
+    Block c{"yaw 5 x -90", {}};
+    for (int i = 0; i < 5; ++i) c.seq.emplace_back(M::kRotZ, -d90);
+    blocks.push_back(c);
   }
   {
     Block b{"roll 5 x +90 then 5 x -90", {}};

@@ -70,11 +70,13 @@ struct GaitConfig {
   double finger_max = 1.4;               // no contact before this = nothing to grip
   double finger_open_speed = 2.5;
   double finger_release_speed = 0.45;    // rad/s of the tendon sum in the coordinated release
+  bool settle_release_slow = true;       // settle / yaw regrasp: coordinated release (else open at once)
   double finger_free_current = 0.10;     // A: below this (and past contact) a finger is off the object
   // Palm rotary joint (motor 3), rad.
   double palm_limit = 0.925;             // 53 deg, inside the 55 deg hard stops
   double palm_speed = 2.0;
   double palm_tol = 0.006;
+  bool regrasp_palm_to_residual = true;   // yaw regrasp: palm back to the object's yaw residual (else 0)
   // 3-4 placement servo (integral law on the tendon sum s and half-difference d: g3 = s + d, g4 = s - d).
   double servo_gain_z = 60.0;            // rad of s per (m of z error * s)
   double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
