@@ -5,6 +5,7 @@
 // capture + pipeline latency), CAMERA_PREVIEW at --preview-hz, HEALTH. Writes sample PNG frames (colour |
 // depth) with --frames-dir. Runs in real time or as a lockstep participant (--clock sim).
 //
+// Logs, every 5 s and at exit, its counts and a score against the truth it rendered (scoring only).
 // Exit codes: 0 stopped by a signal or the lockstep master's end, 2 bad flags or a missing/unusable mesh,
 // 3 the bus could not be opened, 1 any other failure.
 #include "fg/common/bus.hpp"
@@ -75,6 +76,8 @@ int do_main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--camera-distance", cfg.placement.distance_m, "camera distance from the object's nominal position, m");
   app.add_option("--camera-azimuth", cfg.placement.azimuth_deg, "camera azimuth about the hand's z axis from x, deg");
+  app.add_option("--key-light", cfg.camera.key_light,
+                 "strength of the room light the tracker does not model (0 = ring light only), fraction");
   app.add_option("--camera-elevation", cfg.placement.elevation_deg, "camera elevation, negative = below, deg");
   try {
     app.parse(argc, argv);
@@ -163,24 +166,31 @@ int do_main(int argc, char** argv) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_progress >= std::chrono::seconds(5)) {
       last_progress = now;
-      FG_LOG_INFO("frames=%lld state=%s quality=%.2f cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld",
+      FG_LOG_INFO("frames=%lld state=%s quality=%.2f cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld "
+                  "score_mean_mm=%.2f score_mean_deg=%.2f",
                   static_cast<long long>(c.frames), tracker_sim::to_string(node->state()),
                   node->last_result().quality, cpu_n > 0 ? cpu_sum / cpu_n : 0.0,
                   static_cast<long long>(c.truth_stale), static_cast<long long>(c.truth_rejected + truth_sub.rejected()),
-                  static_cast<long long>(c.lost_frames));
+                  static_cast<long long>(c.lost_frames), c.scored > 0 ? c.sum_err_mm / c.scored : 0.0,
+                  c.scored > 0 ? c.sum_err_deg / c.scored : 0.0);
     }
     ticks->done();
   }
   const std::string reason = ticks->stop_reason();
   ticks->leave();
   const auto& c = node->counts();
-  FG_LOG_INFO("stopped (%s): frames=%lld cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld png=%lld",
+  FG_LOG_INFO("stopped (%s): frames=%lld cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld png=%lld "
+              "score: tracked=%lld mean_mm=%.2f mean_deg=%.2f max_mm=%.2f max_deg=%.2f",
               reason.empty() ? "signal" : reason.c_str(), static_cast<long long>(c.frames),
               cpu_n > 0 ? cpu_sum / cpu_n : 0.0, static_cast<long long>(c.truth_stale),
               static_cast<long long>(c.truth_rejected + truth_sub.rejected()), static_cast<long long>(c.lost_frames),
-              static_cast<long long>(c.frames_written));
+              static_cast<long long>(c.frames_written), static_cast<long long>(c.scored),
+              c.scored > 0 ? c.sum_err_mm / c.scored : 0.0, c.scored > 0 ? c.sum_err_deg / c.scored : 0.0,
+              c.max_err_mm, c.max_err_deg);
   health.publish_now(ticks->now_utime());
-  return shutdown_requested() || reason.empty() ? 0 : 1;
+  // The tracker has no job that can fail: a signal or the end of a lockstep run (master silent) is a
+  // normal stop.
+  return 0;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -93,6 +94,18 @@ std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, con
   pose.n_inliers = last_result_.n_inliers;
   pose.tracking_state = static_cast<int8_t>(last_result_.state);
   if (last_result_.state == TrackState::kLost || last_result_.state == TrackState::kReinit) ++counts_.lost_frames;
+  if (last_result_.state == TrackState::kTracking) {
+    // Scoring only: how far the published estimate is from the truth it was rendered from.
+    const Eigen::Isometry3d& gt = conv->scene.object_pose_H;
+    const double e_mm = 1000.0 * (last_result_.pose_H.translation() - gt.translation()).norm();
+    const Eigen::AngleAxisd d(last_result_.pose_H.linear().transpose() * gt.linear());
+    const double e_deg = std::abs(d.angle()) * 180.0 / M_PI;
+    ++counts_.scored;
+    counts_.sum_err_mm += e_mm;
+    counts_.sum_err_deg += e_deg;
+    counts_.max_err_mm = std::max(counts_.max_err_mm, e_mm);
+    counts_.max_err_deg = std::max(counts_.max_err_deg, e_deg);
+  }
 
   if (!cfg_.frames_dir.empty() && counts_.frames % cfg_.frame_every == 0) {
     // A whole frame from a second camera instance (the tracker's own frame holds only its read-out region).

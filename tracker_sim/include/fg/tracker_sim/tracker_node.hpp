@@ -38,6 +38,12 @@ struct NodeCounts {
   int64_t lost_frames = 0;       // frames published in LOST or REINIT
   int64_t skipped_geoms = 0;     // geoms of unsupported types left out of the render
   int64_t frames_written = 0;
+  // Scoring against the truth that was rendered (never used by the estimate): frames in TRACKING.
+  int64_t scored = 0;
+  double sum_err_mm = 0;
+  double sum_err_deg = 0;
+  double max_err_mm = 0;
+  double max_err_deg = 0;
 };
 
 class TrackerNode {
