@@ -115,10 +115,15 @@ missing=()
 [ -x "$bin/planner" ] && start_proc planner "$bin/planner" --lcm-url "$lcm_url" || missing+=(planner)
 if [ "$driver" = sim ]; then
   participants=()
-  [ "$clock" = sim ] && participants=(--participants tracker_sim,controller)
+  if [ "$clock" = sim ]; then
+    participants=(--participants "tracker_sim,controller${perturb:+,tool}")
+  fi
   [ -x "$bin/sim_driver" ] && start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --start "$start" --seed "$seed" "${participants[@]}" ${perturb:+--perturb "$perturb"} \
-    || missing+=(sim_driver)
+    --object "$object" --start "$start" --seed "$seed" "${participants[@]}" || missing+=(sim_driver)
+  if [ -n "$perturb" ]; then
+    [ -x "$bin/fg_perturb" ] && start_proc fg_perturb "$bin/fg_perturb" --lcm-url "$lcm_url" --clock "$clock" \
+      --schedule "$perturb" || missing+=(fg_perturb)
+  fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
     --object "$object" --seed "$seed" || missing+=(tracker_sim)
 else

@@ -29,3 +29,7 @@ if(TARGET fg_modes AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/modes/include/fg/modes
 else()
   message(STATUS "controller: the mode library (controller/modes) is not ready; the controller process is not built")
 endif()
+
+# Perturbation schedules (a lockstep participant in --clock sim).
+add_executable(fg_perturb tools/perturb_main.cpp)
+target_link_libraries(fg_perturb PRIVATE fg::common CLI11::CLI11)
