@@ -100,6 +100,10 @@ int do_main(int argc, char** argv) {
   if (!r.fig7.empty()) {
     std::printf("fig7: rho_max=%.2f rad (largest start perturbation every transfer survived, worst axis), "
                 "rho_est=%.2f rad (x 0.4, the paper's 0.2 / 0.5)\n", r.rho_max, r.rho_est);
+    if (r.yaw_keep_band > 0.0) {
+      std::printf("fig7: a 1-2 -> 3-4 hand-over keeps yaw errors up to %.2f rad and squares larger ones "
+                  "(the minimum-energy pose)\n", r.yaw_keep_band);
+    }
   }
   for (const auto& n : r.notes) std::printf("note: %s\n", n.c_str());
 

@@ -192,7 +192,7 @@ StepResult ModelQExecutor::step(int64_t utime, const PoseEstimate& pose, const M
     if (busy_ && 1e-6 * static_cast<double>(now_ - last_valid_pose_) > cfg_.pose_timeout_s) {
       fail("no valid pose estimate for more than " + std::to_string(cfg_.pose_timeout_s) + " s (object lost?)");
     }
-    if (busy_ && have_pose() && grasp_ != GraspState::kOpen && job_ != Job::kGrasp &&
+    if (busy_ && have_pose() && grasp_ != GraspState::kOpen && (job_ != Job::kGrasp || stage_ >= 2) &&
         history_.latest().com.z() < axle_z_ - cfg_.drop_depth) {
       fail("object dropped (centre of mass far below the grasp)");
     }
@@ -834,7 +834,11 @@ bool ModelQExecutor::plan_next() {
         // 3-4 first: a first pinch by 1-2 of an object off their axle would swing it before any
         // feedback runs. The object hangs in 3-4 while its support goes away; the settle step then
         // puts it under the pinch axle and hands it to 1-2.
-        plan_close_fingers(cfg_.finger_squeeze);
+        if (cfg_.grasp_pair_first) {
+          plan_close_pair(cfg_.pair_current);
+        } else {
+          plan_close_fingers(cfg_.finger_squeeze);
+        }
         Phase wait;
         wait.name = "grasp: wait for the support to go";
         wait.min_s = 1.8;
@@ -844,7 +848,19 @@ bool ModelQExecutor::plan_next() {
       }
       if (stage_ == 1) {
         stage_ = 2;
-        plan_settle();
+        if (cfg_.grasp_pair_first) {
+          // Placed with the centre of mass under the axle: it hangs settled.
+          plan_wait_rest("grasp: rest", 0.2, 1.5);
+          Phase mark;
+          mark.name = "settled";
+          mark.tick = [this] {
+            settled_ = true;
+            return true;
+          };
+          phases_.push_back(std::move(mark));
+        } else {
+          plan_settle();
+        }
         return true;
       }
       return false;

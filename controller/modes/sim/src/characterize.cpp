@@ -44,7 +44,7 @@ class Session {
     rc.variation = v;
     rig_ = std::make_unique<SimRig>(rc);
     om_ = rig_->object_model();
-    ex_ = std::make_unique<ModelQExecutor>(om_, GaitConfig{});
+    ex_ = std::make_unique<ModelQExecutor>(om_, rig_->gait_config());
     if (o.trace && o.log) ex_->set_trace([this](const std::string& s) { o_.log("    # " + s); });
     if (start != nullptr) rig_->reset(*start);
     q_canon_ = truth_q();
@@ -384,6 +384,10 @@ void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
       r->fig7.push_back(rec);
     }
   }
+  // The band of yaw errors a hand-over keeps rather than squares (the palm series' largest |yaw| after).
+  for (const auto& rec : r->fig7) {
+    if (rec.method == "palm" && rec.success) r->yaw_keep_band = std::max(r->yaw_keep_band, std::abs(rec.after.z()));
+  }
   r->rho_max = std::min({rho_axis[0], rho_axis[1], rho_axis[2]});
   r->rho_est = r->rho_max * (0.2 / 0.5);
   say(o, fmt("fig7: every transfer held up to |p| = %.1f (x) %.1f (y) %.1f (z) rad", rho_axis[0], rho_axis[1], rho_axis[2]));
@@ -617,7 +621,7 @@ bool plot_fig7(const std::string& path, const std::vector<Fig7Record>& recs, con
       cv::rectangle(img, pf - cv::Point(4, 4), pf + cv::Point(4, 4), c, r.success ? cv::FILLED : 2);
     }
   }
-  cv::putText(img, "blue circle: start (held before the transfer); red square: after the transfer; black: failed",
+  cv::putText(img, "blue circle: start (as placed on the stand / as held by 1-2 before the hand-over); red square: after the transfer; black: failed",
               {70, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   return save_png(path, img, why);
 }

@@ -78,8 +78,31 @@ ObjectModel SimRig::object_model() const {
   return om;
 }
 
+GaitConfig SimRig::gait_config() const {
+  GaitConfig g;
+  if (config_.object == "cube") return g;
+  // The scenes place other objects with the centre of mass about 4 mm under the full-pinch axle.
+  const fg::sim::Pose start = canonical_start();
+  const Eigen::Quaterniond q(start.orientation[0], start.orientation[1], start.orientation[2], start.orientation[3]);
+  const double com_z = start.position[2] + (q * object_model().com_in_object).z();
+  const double full = com_z + 0.004;
+  g.axle_z_light = full + (g.axle_z_light - g.axle_z);
+  g.axle_z = full;
+  g.grasp_pair_first = config_.object != "truck";
+  return g;
+}
+
 fg::sim::Pose SimRig::canonical_start() const {
   const ObjectModel om = object_model();
+  if (config_.object != "cube") {
+    const mjModel* m = sim_->model();
+    const int body = mj_name2id(m, mjOBJ_BODY, "object");
+    const int adr = m->jnt_qposadr[m->body_jntadr[body]];
+    fg::sim::Pose p;
+    p.position = {m->qpos0[adr], m->qpos0[adr + 1], m->qpos0[adr + 2]};
+    p.orientation = {m->qpos0[adr + 3], m->qpos0[adr + 4], m->qpos0[adr + 5], m->qpos0[adr + 6]};
+    return p;
+  }
   fg::sim::Pose p;
   // Centre of mass a little below the rotary pair's pinch height: closing 3-4 lifts the object a few mm.
   p.position = {-om.com_in_object.x(), -om.com_in_object.y(), -0.135 - om.com_in_object.z()};

@@ -60,6 +60,9 @@ struct GaitConfig {
   double square_accept = 0.21;       // rad left at the timeout that is still safe to let go with
   double pair_speed = 3.0;
   double pair_open_s = 0.35;         // time for the opened fingers to clear the object
+  // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
+  // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
+  bool grasp_pair_first = false;
   // Fingers 3-4 (motors 1, 2), rad of spool / A / rad/s.
   double finger_open = -0.05;
   double finger_approach_speed = 1.5;

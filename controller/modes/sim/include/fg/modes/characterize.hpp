@@ -85,6 +85,7 @@ struct CharacterizeResult {
   int failures = 0;
   double rho_max = 0.0;              // largest perturbation (rad) every transfer survived, worst axis
   double rho_est = 0.0;              // rho_max scaled by the paper's safety ratio (0.2 / 0.5)
+  double yaw_keep_band = 0.0;        // rad: largest yaw error a 1-2 -> 3-4 hand-over keeps (cube)
   // Acceptance figures (when run).
   double mixed_final_error = -1.0;   // rad
   double yaw_s_per_90 = 0.0, roll_s_per_90 = 0.0;

@@ -69,8 +69,11 @@ class SimRig {
   const RigConfig& config() const { return config_; }
   // The object's a-priori model (centre of mass from its CAD mass properties; yaw symmetry by name).
   ObjectModel object_model() const;
-  // Start pose used by the canonical grasp: the object centred between the pairs at pinch height.
+  // Start pose used by the canonical grasp: the cube a little below the pinch height (3-4 take it first
+  // and lift it); other objects at their scene's placement (centre of mass just under the pinch axle).
   fg::sim::Pose canonical_start() const;
+  // Gait parameters that suit the object (first pair to grasp, default axle heights from its placement).
+  GaitConfig gait_config() const;
 
   // Back to an open hand with the object at `start` on the support.
   void reset(const fg::sim::Pose& start);
