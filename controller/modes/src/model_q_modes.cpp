@@ -9,6 +9,25 @@ ObjectModel object_model_for(const std::string& name) {
   return m;
 }
 
+GaitConfig gait_for(const std::string& name) {
+  GaitConfig g;
+  const double light_offset = g.axle_z_light - g.axle_z;
+  if (name == "sphere" || name == "truck") g.axle_z = -0.118;
+  if (name == "duck" || name == "bunny") g.axle_z = -0.126;
+  g.axle_z_light = g.axle_z + light_offset;
+  // 3-4 first lifts a cube into place; the sphere, duck and bunny are better pinched first by 1-2 at
+  // their placement (3-4's slippery pads would squeeze them off their equator or cannot hold them).
+  g.grasp_pair_first = name == "sphere" || name == "duck" || name == "bunny";
+  return g;
+}
+
+ModelQModesConfig model_q_config_for(const std::string& name) {
+  ModelQModesConfig c;
+  c.object = object_model_for(name);
+  c.gait = gait_for(name);
+  return c;
+}
+
 std::unique_ptr<ModeExecutor> make_model_q_executor(const ModelQModesConfig& config) {
   return std::make_unique<ModelQExecutor>(config.object, config.gait);
 }

@@ -1,5 +1,7 @@
 #include "fg/modes/characterize.hpp"
 
+#include "fg/modes/model_q_modes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -310,7 +312,9 @@ void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
   const char axes[3] = {'x', 'y', 'z'};
   double rho_axis[3] = {0.5, 0.5, 0.5};
   for (int ai = 0; ai < 3; ++ai) {
-    say(o, std::string("fig7: start orientation perturbed about ") + axes[ai] + " (placed on the stand; 3-4 take, transfer to 1-2)");
+    say(o, std::string("fig7: start orientation perturbed about ") + axes[ai] +
+               (gait_for(o.object).grasp_pair_first ? " (placed on the stand; 1-2 take it)"
+                                                   : " (placed on the stand; 3-4 take, transfer to 1-2)"));
     std::vector<std::pair<double, bool>> outcome;
     for (int k = 0; k < n; ++k) {
       const double p = -0.5 + k * (1.0 / (n - 1));

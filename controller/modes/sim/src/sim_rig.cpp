@@ -1,5 +1,7 @@
 #include "fg/modes/sim_rig.hpp"
 
+#include "fg/modes/model_q_modes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -78,19 +80,7 @@ ObjectModel SimRig::object_model() const {
   return om;
 }
 
-GaitConfig SimRig::gait_config() const {
-  GaitConfig g;
-  if (config_.object == "cube") return g;
-  // The scenes place other objects with the centre of mass about 4 mm under the full-pinch axle.
-  const fg::sim::Pose start = canonical_start();
-  const Eigen::Quaterniond q(start.orientation[0], start.orientation[1], start.orientation[2], start.orientation[3]);
-  const double com_z = start.position[2] + (q * object_model().com_in_object).z();
-  const double full = com_z + 0.004;
-  g.axle_z_light = full + (g.axle_z_light - g.axle_z);
-  g.axle_z = full;
-  g.grasp_pair_first = config_.object != "truck";
-  return g;
-}
+GaitConfig SimRig::gait_config() const { return gait_for(config_.object); }
 
 fg::sim::Pose SimRig::canonical_start() const {
   const ObjectModel om = object_model();
