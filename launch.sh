@@ -112,7 +112,10 @@ else
 fi
 
 missing=()
-[ -x "$bin/planner" ] && start_proc planner "$bin/planner" --lcm-url "$lcm_url" || missing+=(planner)
+# The planner answers within 1 ms at p99 only with real-time priority on a loaded machine (planner/README.md).
+rt=()
+[ "$(id -u)" -eq 0 ] && rt=(--rt_priority 50)
+[ -x "$bin/planner" ] && start_proc planner "$bin/planner" --lcm-url "$lcm_url" "${rt[@]}" || missing+=(planner)
 if [ "$driver" = sim ]; then
   participants=()
   if [ "$clock" = sim ]; then
