@@ -86,6 +86,9 @@ struct PoseTracker::Stats {
   int holes = 0;
   int outside = 0;
   double sum_r2 = 0;
+  // Lighting least squares over the depth inliers (upper triangle).
+  Eigen::Matrix<double, 5, 5> light_AtA = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Matrix<double, 5, 1> light_Atb = Eigen::Matrix<double, 5, 1>::Zero();
   // Colour statistics over inliers, per channel: predicted m and observed I.
   double sw = 0;
   Eigen::Vector3d sm = Eigen::Vector3d::Zero(), si = Eigen::Vector3d::Zero(), smm = Eigen::Vector3d::Zero(),
@@ -221,8 +224,6 @@ void PoseTracker::sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& r
   const int budget = max_points_ > 0 ? max_points_ : cfg_.max_model_points;
   const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(visible) / budget))));
   const Eigen::Matrix3f R = T.linear();
-  const auto amb = static_cast<float>(cfg_.ambient);
-  const auto dif = static_cast<float>(cfg_.diffuse);
   for (int y = roi.y + stride / 2; y < roi.y + roi.height; y += stride) {
     const int* row = zbuf_.id().ptr<int>(y);
     for (int x = roi.x + stride / 2; x < roi.x + roi.width; x += stride) {
@@ -246,8 +247,7 @@ void PoseTracker::sample_model(const Eigen::Isometry3d& T_C_O, const cv::Rect& r
         cosv = -cosv;
       }
       const Eigen::Vector3f albedo = mesh_.albedo(tri, b[0], b[1], b[2]);
-      const float shade = 255.0F * (amb + dif * cosv);
-      s.colour = Eigen::Vector3f(albedo[2], albedo[1], albedo[0]) * shade;
+      s.albedo = Eigen::Vector3f(albedo[2], albedo[1], albedo[0]);
       // Grazing views: texture foreshortened and shading least certain.
       s.colour_weight = std::clamp((cosv - 0.25F) / 0.4F, 0.0F, 1.0F);
       samples_.push_back(s);
@@ -272,8 +272,7 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
   const float wd = static_cast<float>(1.0 / (cfg_.depth_sigma_m * cfg_.depth_sigma_m));
   const float wc = static_cast<float>(1.0 / (cfg_.colour_sigma * cfg_.colour_sigma));
   const auto inlier = static_cast<float>(cfg_.inlier_m);
-  const Eigen::Vector3f a = gain_.cast<float>();
-  const Eigen::Vector3f b = bias_.cast<float>();
+  const Eigen::Matrix<float, 5, 1> light = light_.cast<float>();
   // Accumulate in float 6x6 blocks per point; sum in double for stability.
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
@@ -331,8 +330,18 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
         ly >= static_cast<float>(obs_roi_.height - 1))
       continue;
     const Eigen::Vector3f I = bilinear(image_, lx, ly);
-    const Eigen::Vector3d md = s.colour.cast<double>();
+    const float cosv = std::max(0.0F, -n.dot(p) * iz / std::sqrt(1.0F + (p.x() * p.x() + p.y() * p.y()) * iz * iz));
+    const float shade = light[0] + light[1] * cosv + light[2] * n.x() + light[3] * n.y() + light[4] * n.z();
+    const Eigen::Vector3f pred = s.albedo * shade;
+    const Eigen::Vector3d md = pred.cast<double>();
     const Eigen::Vector3d id = I.cast<double>();
+    for (int c = 0; c < 3; ++c) {
+      Eigen::Matrix<double, 5, 1> row;
+      row << 1.0, cosv, n.x(), n.y(), n.z();
+      row *= s.albedo[c];
+      st.light_AtA.selfadjointView<Eigen::Upper>().rankUpdate(row, 1.0);
+      st.light_Atb += row * id[c];
+    }
     st.sw += 1;
     st.sm += md;
     st.si += id;
@@ -344,7 +353,7 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
     const Eigen::Vector3f gy = bilinear(grad_y_, lx, ly);
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector3f G(gx[c] * fx * iz, gy[c] * fy * iz, -(gx[c] * fx * p.x() + gy[c] * fy * p.y()) * iz * iz);
-      const float rc = I[c] - (a[c] * s.colour[c] + b[c]);
+      const float rc = I[c] - pred[c];
       const float arc = std::abs(rc);
       const float w2 = (arc < huber_c ? 1.0F : huber_c / arc) * wc * s.colour_weight;
       twist_row(arm, G, J);
@@ -363,8 +372,8 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
   Eigen::Isometry3d T = start;
   sample_model(T, obs_roi_);
   const int depth_only = wide ? iterations / 2 : 0;
-  gain_ = Eigen::Vector3d::Ones();
-  bias_ = Eigen::Vector3d::Zero();
+  light_ << 255.0 * cfg_.ambient, 255.0 * cfg_.diffuse, 0.0, 0.0, 0.0;
+  const Eigen::Matrix<double, 5, 1> light_prior = light_;
   Stats st;
   for (int it = 0; it <= iterations; ++it) {
     if (wide && it == depth_only) sample_model(T, obs_roi_);  // the visible surface changed after a big move
@@ -373,18 +382,19 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     const double occ = coarse ? cfg_.reinit_gate_m : cfg_.occlusion_gate_m;
     const double bg = coarse ? cfg_.reinit_gate_m : cfg_.background_gate_m;
     accumulate(T, occ, bg, allow_colour && cfg_.use_colour && !coarse && it < iterations, frame, st);
-    // Exposure: observed grey = gain * predicted + bias over the depth inliers.
+    // Lighting (exposure, ring light, one unknown directional light) over the depth inliers; the ridge keeps
+    // it near the ring-light model when the visible surface cannot tell the terms apart.
     if (st.sw > 20) {
-      for (int c = 0; c < 3; ++c) {
-        const double mm = st.sm[c] / st.sw;
-        const double mi = st.si[c] / st.sw;
-        const double var_m = st.smm[c] / st.sw - mm * mm;
-        const double cov = st.smi[c] / st.sw - mm * mi;
-        double a = var_m > 25.0 ? cov / var_m : (mm > 1 ? mi / mm : 1.0);
-        a = std::clamp(a, 0.5, 2.0);
-        gain_[c] = a;
-        bias_[c] = std::clamp(mi - a * mm, -80.0, 80.0);
+      Eigen::Matrix<double, 5, 5> A = st.light_AtA.selfadjointView<Eigen::Upper>();
+      Eigen::Matrix<double, 5, 1> b = st.light_Atb;
+      const double k = st.sw;
+      const double ridge[5] = {1e-3, 1e-3, cfg_.light_ridge, cfg_.light_ridge, cfg_.light_ridge};
+      for (int i = 0; i < 5; ++i) {
+        A(i, i) += ridge[i] * k;
+        b[i] += ridge[i] * k * (i < 2 ? light_prior[i] : 0.0);
       }
+      const Eigen::Matrix<double, 5, 1> l = A.ldlt().solve(b);
+      if (l.allFinite()) light_ = l;
     }
     if (it == iterations) break;  // final pass only measures
     if (st.inliers + st.outliers < 12) break;

@@ -44,8 +44,9 @@ struct TrackerConfig {
   double colour_sigma = 30.0;        // photometric residual scale, 8-bit levels
   double huber_colour = 15.0;        // Huber kernel width, levels
   double blur_sigma_px = 1.2;        // Gaussian blur of the observed grey image before gradients, px
-  double ambient = 0.45;             // assumed ring-light shading (the camera's model)
+  double ambient = 0.45;             // initial ring-light shading before the lighting fit
   double diffuse = 0.55;
+  double light_ridge = 0.05;         // shrinkage of the directional-light estimate (per sample)
   double prior_rotation = 3e3;       // motion-prior stiffness on rotation, 1/rad^2 (in depth-weight units)
   double prior_translation = 1e4;    // motion-prior stiffness on translation, 1/m^2
   double damping = 1e-6;             // Levenberg damping relative to the Hessian diagonal
@@ -99,7 +100,7 @@ class PoseTracker {
   struct Sample {
     Eigen::Vector3f p_O;  // model point, object frame
     Eigen::Vector3f n_O;  // model normal, object frame
-    Eigen::Vector3f colour;  // predicted B, G, R levels (albedo x assumed shading), 0..255
+    Eigen::Vector3f albedo;  // B, G, R albedo 0..1 (the texture)
     float colour_weight;     // photometric weight: fades out toward grazing views
   };
   struct Registration {
@@ -156,8 +157,10 @@ class PoseTracker {
   cv::Mat3f image_;    // blurred B, G, R, obs_roi_ sized (all three channels: hue-only textures have no luma)
   cv::Mat3f grad_x_;   // d image / du, levels per px
   cv::Mat3f grad_y_;
-  Eigen::Vector3d gain_ = Eigen::Vector3d::Ones();  // observed = gain * predicted + bias, per channel
-  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  // Lighting, estimated per registration: observed = albedo * (l0 + l1 cos(view) + (l2, l3, l4) . n), levels.
+  // A ring light (l0, l1) plus an unknown directional light (first-order spherical harmonics): the room's
+  // light shades a low-texture object enough to bias its pose if left out of the model.
+  Eigen::Matrix<double, 5, 1> light_ = Eigen::Matrix<double, 5, 1>::Zero();
 };
 
 }  // namespace fg::tracker_sim
