@@ -166,7 +166,7 @@ int do_main(int argc, char** argv) {
     goals = o.sequence.empty() ? std::vector<controller::Goal>{controller::parse_orientation_goal(o.goal)}
                                : controller::parse_face_sequence(o.sequence);
     if (!o.position.empty()) goals.back().position = controller::parse_position(o.position);
-    mode_cfg.object = modes::object_model_for(o.object);
+    mode_cfg = modes::model_q_config_for(o.object);
     ctl = std::make_unique<controller::ObjectControl>(cfg, goals, modes::make_model_q_executor(mode_cfg));
   } catch (const std::exception& e) {
     FG_LOG_ERROR("bad task: %s", e.what());
