@@ -200,7 +200,7 @@ TEST(Tracker, FindsTheOrientationFromAPositionPriorAlone) {
       t.occluders.clear();
       return t;
     };
-    for (; k < 70 && r.state != TrackState::kTracking; ++k) {
+    for (; k < 130 && r.state != TrackState::kTracking; ++k) {
       camera.capture(unoccluded(k), dut.requested_roi(), frame);
       r = dut.update(frame);
     }

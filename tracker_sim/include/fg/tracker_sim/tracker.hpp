@@ -33,7 +33,7 @@ struct TrackerConfig {
   int reinit_iterations = 14;        // per re-initialisation hypothesis
   int reinit_hypotheses_per_frame = 6;
   int global_hypotheses = 300;       // random orientations (plus the 24 cube rotations) of the global search
-  int global_scores_per_frame = 10;  // orientations scored per frame (depth-only fit, then colour agreement)
+  int global_scores_per_frame = 6;   // orientations scored per frame (depth-only fit, then colour agreement)
   int global_keep = 3;               // best scored orientations refined after each sweep
   int search_model_points = 300;     // sample budget while scoring
   double occlusion_gate_m = 0.004;   // observed this much in front of the model: an occluder
