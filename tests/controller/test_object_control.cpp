@@ -166,11 +166,15 @@ TEST(ObjectControl, AdaptsSigmaUpWhenModesUnderRotate) {
 TEST(ObjectControl, RecoversWhenTheObjectDriftsOffCentre) {
   controller::ControlConfig cfg;
   cfg.recovery_tau_mm = 4.0;
+  cfg.sigma_rz_deg = cfg.sigma_rx_deg = 15.0;  // many small actions, each drifting 1.5 mm
   Harness h({controller::parse_orientation_goal("C")}, cfg, 0.9, 1.5);
   ASSERT_TRUE(h.run(40000)) << h.log();
   EXPECT_TRUE(h.dut->succeeded()) << h.log();
   EXPECT_GT(h.dut->last_status().n_recoveries, 0) << h.log();
-  EXPECT_LT(std::fabs(h.world.t.y()), 0.005);
+  // Without recovery 1.5 mm per action would add up far beyond it; with it the object ends within
+  // tau_T plus one action's drift.
+  EXPECT_GT(h.exec->actions_ * 1.5, 12.0) << h.log();
+  EXPECT_LT(std::fabs(h.world.t.y()), 0.004 + 0.0015 + 1e-9);
 }
 
 TEST(ObjectControl, TranslatesLastToAPositionGoal) {

@@ -37,10 +37,13 @@ struct ControlConfig {
   double rho = 0.2;                 // modal transition threshold, rad (paper: 0.2)
   double planner_step_deg = 1.0;    // planner's enumeration step, deg
   int variant = 1;                  // plan_request_t::VARIANT_* (1 = fast, 0 = paper)
-  double sigma_rz_deg = 10.0;       // initial yaw action size sigma_R, deg
-  double sigma_rx_deg = 15.0;       // initial roll action size sigma_R, deg
+  // Initial action sizes per mode (the paper lets them differ per mode). On the simulated Model Q the yaw
+  // gait (palm stroke plus slip-to-square regrasp) and the roll ratchet (gravity swing) are most accurate
+  // in 90 deg steps (docs/ARCHITECTURE.md "The controller"); smaller remainders are taken as they come.
+  double sigma_rz_deg = 90.0;       // initial yaw action size sigma_R, deg
+  double sigma_rx_deg = 90.0;       // initial roll action size sigma_R, deg
   double sigma_min_deg = 2.0;       // clamp of the adaptive sigma_R, deg
-  double sigma_max_deg = 45.0;
+  double sigma_max_deg = 95.0;
   double lambda = 0.3;              // interpolant of the sigma_R update (0 = fixed step)
   double min_action_deg = 1.0;      // plan rotations smaller than this are skipped for the next mode, deg
   double tau_r_deg = 3.0;           // goal orientation reached, deg
