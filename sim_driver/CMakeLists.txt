@@ -3,6 +3,7 @@
 #   fg_sim_assets  pure library: mesh import, mass properties, convex hulls, convex decomposition, textures
 #   make_assets    the asset command: writes the scenes and generated assets into ${CMAKE_BINARY_DIR}/models
 #   fg_sim_node    the LCM side of the driver (subscriptions, publications, lockstep)
+#   fg_sim_servo_link  the motors as Dynamixel servos on a pty (--servo-bus pty; needs hw_driver's libraries)
 #   sim_driver, sim_bench, sim_render   thin process mains
 
 set(FG_SIM_MODELS_DIR ${CMAKE_BINARY_DIR}/models)
@@ -74,8 +75,19 @@ add_dependencies(sim_render fg_assets)
 add_library(fg_sim_node src/driver_node.cpp src/driver_loops.cpp)
 target_link_libraries(fg_sim_node PUBLIC fg_sim fg::common)
 
+# The virtual servo bus and the configuration parser are hw_driver's (added after this area, so tested by
+# the area list rather than if(TARGET)).
+if("hw_driver" IN_LIST FG_AREAS AND EXISTS ${FG_SOURCE_DIR}/hw_driver/CMakeLists.txt)
+  add_library(fg_sim_servo_link src/servo_link.cpp)
+  target_link_libraries(fg_sim_servo_link PUBLIC fg_sim_node fg_dxl_virtual fg_hw_driver)
+endif()
+
 add_executable(sim_driver apps/sim_driver_main.cpp)
 target_link_libraries(sim_driver PRIVATE fg_sim_node CLI11::CLI11)
+if(TARGET fg_sim_servo_link)
+  target_link_libraries(sim_driver PRIVATE fg_sim_servo_link)
+  target_compile_definitions(sim_driver PRIVATE FG_SIM_SERVO_BUS=1)
+endif()
 add_dependencies(sim_driver fg_assets)
 
 add_executable(sim_bench apps/sim_bench_main.cpp)

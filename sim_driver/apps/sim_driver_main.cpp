@@ -2,6 +2,10 @@
 // Subscribes HAND_COMMAND and PERTURBATION; publishes HAND_STATUS and SIM_TRUTH at 200 Hz and HEALTH.
 // --clock real: physics follows wall time and the real-time factor is reported; --clock sim: lockstep
 // clock master (SIM_CLOCK / SIM_ACK with the configured participants), as fast as they allow.
+// --servo-bus pty (real clock only): the four motors are Dynamixel XM430s on a pseudo-terminal instead
+// (fg/sim/servo_link.hpp); hw_driver opens it (--servo-link makes a symlink to it) and does HAND_COMMAND
+// and HAND_STATUS, through the real protocol; --servo-config is that hw_driver's configuration file, so
+// the servos' IDs, zero offsets and directions agree. SIM_TRUTH, HEALTH and PERTURBATION stay here.
 // Exit codes: 0 done or stopped by a signal, 1 the simulation diverged, 2 bad flags or config,
 // 3 the model or the bus could not be opened.
 #include <cstdio>
@@ -24,6 +28,10 @@
 #include "fg/sim/driver_node.hpp"
 #include "fg/sim/hand_sim.hpp"
 #include "fg/sim/mujoco_handlers.hpp"
+#ifdef FG_SIM_SERVO_BUS
+#include "fg/hw_driver/config.hpp"
+#include "fg/sim/servo_link.hpp"
+#endif
 
 namespace {
 
@@ -85,9 +93,31 @@ int do_main(int argc, char** argv) {
   bind.add("seed_mm", &cfg.seed_mm, "largest seeded x/y position offset, mm");
   bind.add_to_cli(app);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or udpm ttl=0)");
+  std::string servo_bus = "lcm";
+  std::string servo_link;
+  std::string servo_config;
+  app.add_option("--servo-bus", servo_bus,
+                 "lcm: HAND_COMMAND / HAND_STATUS here; pty: the motors are XM430 servos on a pseudo-terminal "
+                 "for hw_driver (real clock only)")
+      ->check(CLI::IsMember({"lcm", "pty"}))
+      ->capture_default_str();
+  app.add_option("--servo-link", servo_link, "pty: also make a symlink with this path to the pseudo-terminal");
+  app.add_option("--servo-config", servo_config,
+                 "pty: hw_driver's JSON configuration (servo IDs, slack offsets in ticks, directions, baud in bit/s; "
+                 "default: hw_driver's defaults)");
   try {
     app.parse(argc, argv);
     bind.apply_file();
+    if (servo_bus == "pty") {
+#ifndef FG_SIM_SERVO_BUS
+      throw std::invalid_argument("--servo-bus pty: this build has no hw_driver area (virtual servo bus)");
+#endif
+      if (fg::parse_clock_mode(cfg.clock) != fg::ClockMode::kReal) {
+        throw std::invalid_argument("--servo-bus pty runs in real time only (--clock real): hw_driver keeps wall time");
+      }
+    } else if (!servo_link.empty() || !servo_config.empty()) {
+      throw std::invalid_argument("--servo-link / --servo-config need --servo-bus pty");
+    }
     fg::parse_clock_mode(cfg.clock);
     fg::sim::parse_participants(cfg.participants);
     if (cfg.status_rate < 10.0 || cfg.status_rate > 1000.0) throw std::invalid_argument("status_rate not in [10, 1000] Hz");
@@ -155,7 +185,39 @@ int do_main(int argc, char** argv) {
   opt.watchdog.hold_after_s = cfg.watchdog;
   opt.watchdog.torque_off_after_s = cfg.watchdog_torque_off;
   opt.pedestal_retract_delay_s = cfg.pedestal_delay;
-  fg::sim::DriverNode node(*bus, *sim, opt);
+  fg::sim::MotorLink* link = nullptr;
+#ifdef FG_SIM_SERVO_BUS
+  std::unique_ptr<fg::sim::PtyServoLink> pty;
+  if (servo_bus == "pty") {
+    fg::hw_driver::HwDriverConfig hw;
+    try {
+      if (!servo_config.empty()) hw = fg::hw_driver::load_config(servo_config);
+      fg::hw_driver::validate(hw);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "sim_driver: --servo-config: %s\n", e.what());
+      return 2;
+    }
+    for (const auto& d : fg::sim::config_disagreements(hw, opt.limits)) {
+      FG_LOG_WARN("servo bus: %s (commands will not mean the same as on --servo-bus lcm)", d.c_str());
+    }
+    fg::sim::PtyServoLinkOptions po;
+    po.mounts = fg::sim::mounts_from_config(hw);
+    po.baud = hw.baud;
+    po.link_path = servo_link;
+    po.limits = opt.limits;
+    try {
+      pty = std::make_unique<fg::sim::PtyServoLink>(po, *sim);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "sim_driver: servo bus: %s\n", e.what());
+      return 3;
+    }
+    link = pty.get();
+    FG_LOG_INFO("servo bus: XM430 IDs %d,%d,%d,%d at %d bit/s on %s%s%s (HAND_COMMAND / HAND_STATUS are hw_driver's)",
+                po.mounts[0].id, po.mounts[1].id, po.mounts[2].id, po.mounts[3].id, po.baud,
+                pty->device_path().c_str(), servo_link.empty() ? "" : " -> ", servo_link.c_str());
+  }
+#endif
+  fg::sim::DriverNode node(*bus, *sim, opt, link);
   FG_LOG_INFO("object %s, scene %s, clock %s, bus %s", cfg.object.c_str(), sim->scene_path().c_str(),
               cfg.clock.c_str(), bus->url().c_str());
 
@@ -175,6 +237,15 @@ int do_main(int argc, char** argv) {
               static_cast<long long>(node.commands_accepted()), static_cast<long long>(node.commands_rejected()),
               static_cast<long long>(node.commands_clamped()), static_cast<long long>(node.perturbations_applied()),
               sim->dropped() ? 1 : 0, sim->diverged() ? 1 : 0);
+#ifdef FG_SIM_SERVO_BUS
+  if (pty) {
+    const auto st = pty->stats();
+    std::printf("sim_driver: servo bus instructions=%llu replies=%llu bytes_in=%llu bytes_out=%llu crc_errors=%llu\n",
+                static_cast<unsigned long long>(st.instructions), static_cast<unsigned long long>(st.replies),
+                static_cast<unsigned long long>(st.bytes_in), static_cast<unsigned long long>(st.bytes_out),
+                static_cast<unsigned long long>(st.parser.crc_errors));
+  }
+#endif
   std::fflush(stdout);
   return sim->diverged() ? 1 : 0;
 }

@@ -16,22 +16,28 @@ using fglcm::hand_status_t;
 using fglcm::health_t;
 }  // namespace
 
-DriverNode::DriverNode(Bus& bus, HandSim& sim, const DriverOptions& options)
+DriverNode::DriverNode(Bus& bus, HandSim& sim, const DriverOptions& options, MotorLink* link)
     : bus_(bus),
       sim_(sim),
       options_(options),
       filter_(options.limits),
       watchdog_(options.watchdog),
-      commands_(bus, channels::kHandCommand),
+      link_(link),
       perturb_sub_(bus, channels::kPerturbation),
       health_(bus, health_t::PROC_SIM_DRIVER) {
-  commands_.set_callback([this](const fglcm::hand_command_t& m) { on_command(m); });
+  if (link_ == nullptr) {
+    commands_.emplace(bus, channels::kHandCommand);
+    commands_->set_callback([this](const fglcm::hand_command_t& m) { on_command(m); });
+  }
   perturb_sub_.set_callback([this](const fglcm::perturbation_t& m) { on_perturbation(m); });
   period_us_ = std::max<int64_t>(1000, static_cast<int64_t>(std::llround(1e6 / options.status_rate_hz)));
-  commanded_ = filter_.initial_goals();
+  // On LCM the simulated servo bus powers up holding zero with torque on; behind a link the servos start
+  // as the link says (a real XM430 powers up limp).
+  commanded_ = link_ != nullptr ? link_->goals() : filter_.initial_goals();
   sim_.set_goals(commanded_);
   sim_utime_ = static_cast<int64_t>(std::llround(sim_.time() * 1e6));
   next_status_utime_ = sim_utime_;
+  link_traffic_s_ = sim_.time();
   health_.ok();
 }
 
@@ -115,13 +121,36 @@ int8_t DriverNode::driver_state() const {
   return hand_status_t::DRIVER_FAULT;
 }
 
+void DriverNode::exchange_with_link_before() {
+  commanded_ = link_->goals();
+  sim_.set_goals(commanded_);
+  const bool torque =
+      std::any_of(commanded_.begin(), commanded_.end(), [](const ServoGoal& g) { return g.torque_enable; });
+  if (torque && !link_torque_seen_) {
+    // The servo-bus counterpart of the first accepted command: the driver has taken the hand.
+    link_torque_seen_ = true;
+    if (options_.pedestal_retract_delay_s >= 0.0) {
+      sim_.schedule_pedestal_retraction(options_.pedestal_retract_delay_s);
+      FG_LOG_INFO("first servo torque on: lowering the stand in %.2f s", options_.pedestal_retract_delay_s);
+    }
+  }
+  const int64_t traffic = link_->traffic();
+  if (traffic != link_traffic_) {
+    link_traffic_ = traffic;
+    link_traffic_s_ = sim_.time();
+  }
+}
+
 void DriverNode::update_health() {
+  const bool link_silent = link_ != nullptr && sim_.time() - link_traffic_s_ > options_.watchdog.hold_after_s;
   if (sim_.diverged()) {
     health_.set(health_t::SEV_FAULT, kHealthDiverged, "MuJoCo diverged (state reset by MuJoCo): run invalid");
   } else if (!dropped_participant_.empty()) {
     health_.set(health_t::SEV_FAULT, kHealthParticipant, "lockstep participant dropped: " + dropped_participant_);
   } else if (sim_.dropped()) {
     health_.set(health_t::SEV_WARN, kHealthDropped, "object dropped");
+  } else if (link_silent) {
+    health_.set(health_t::SEV_WARN, kHealthNoCommand, "servo bus: no instruction from the driver");
   } else if (watchdog_.state() == CommandWatchdog::State::kTorqueOff) {
     health_.set(health_t::SEV_WARN, kHealthTorqueOff, "no command: torque off");
   } else if (watchdog_.state() == CommandWatchdog::State::kStaleHold) {
@@ -131,16 +160,16 @@ void DriverNode::update_health() {
   } else {
     health_.ok();
   }
-  health_.set_counts(commands_.accepted() + perturb_sub_.accepted(), commands_rejected() + perturbations_rejected(),
-                     overruns_);
+  const int64_t accepted = (commands_ ? commands_->accepted() : 0) + perturb_sub_.accepted();
+  health_.set_counts(accepted, commands_rejected() + perturbations_rejected(), overruns_);
 }
 
 void DriverNode::tick(int64_t stack_utime) {
-  apply_watchdog();
+  if (link_ == nullptr) apply_watchdog();  // behind a link, the servos' own bus watchdog does this
   if (sim_utime_ >= next_status_utime_) {
     status_times_.push_back(stack_utime);
     while (!status_times_.empty() && status_times_.front() <= stack_utime - 1000000) status_times_.pop_front();
-    bus_.publish(channels::kHandStatus, make_status(stack_utime));
+    if (link_ == nullptr) bus_.publish(channels::kHandStatus, make_status(stack_utime));
     bus_.publish(channels::kSimTruth, make_truth());
     ++status_seq_;
     while (next_status_utime_ <= sim_utime_) next_status_utime_ += period_us_;
@@ -151,8 +180,10 @@ void DriverNode::tick(int64_t stack_utime) {
 
 void DriverNode::advance_to(int64_t utime) {
   if (utime <= sim_utime_) return;
+  if (link_ != nullptr) exchange_with_link_before();
   sim_.advance_to(utime * 1e-6);
   sim_utime_ = utime;
+  if (link_ != nullptr) link_->report(sim_.read_servos());
 }
 
 fglcm::hand_status_t DriverNode::make_status(int64_t stack_utime) const {

@@ -16,6 +16,10 @@ fg_sim_test(test_sim_scenes fg_sim)
 fg_sim_test(test_sim_hold fg_sim)
 fg_sim_test(test_sim_driver_node fg_sim_node)
 fg_sim_test(test_sim_render fg_sim fg_sim_render)
+if(TARGET fg_sim_servo_link)
+  # The motors as virtual XM430s on a pty (--servo-bus pty), driven in-process by hw_driver's core.
+  fg_sim_test(test_sim_servo_link fg_sim_servo_link)
+endif()
 
 # Debian's own model checker agrees that every scene loads (no error, no warning).
 find_program(FG_MUJOCO_TESTXML mujoco-testxml)

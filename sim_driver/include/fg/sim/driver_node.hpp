@@ -5,12 +5,18 @@
 //         real-time factor; a gap over 0.1 s is skipped, not burst through);
 //   sim   lockstep clock master: ticks at its status times and whenever a participant asked, waits for
 //         every participant's SIM_ACK, then steps physics exactly to the next tick.
+// With a MotorLink (sim_driver --servo-bus pty) the motors are not on LCM: their goals come from the link
+// before every advance and their readings go back to it after, HAND_COMMAND is not subscribed and
+// HAND_STATUS not published (hw_driver does both, through the link's servo protocol); SIM_TRUTH, HEALTH,
+// PERTURBATION and the clock stay here.
 // Tests drive it in-process on memq:// through tick_at()/advance_to().
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,12 +36,26 @@ namespace fg::sim {
 // Health codes of sim_driver (health_t.code).
 enum HealthCode : int32_t {
   kHealthOk = 0,
-  kHealthNoCommand = 1,     // WARN: watchdog holding the last goals
+  kHealthNoCommand = 1,     // WARN: watchdog holding the last goals (with a MotorLink: no servo traffic)
   kHealthTorqueOff = 2,     // WARN: watchdog turned torque off
   kHealthDropped = 3,       // WARN: the object fell out of the hand (truth)
   kHealthDiverged = 4,      // FAULT: MuJoCo diverged and reset its state; the run is invalid
   kHealthParticipant = 5,   // FAULT: a lockstep participant stopped acknowledging and was dropped
   kHealthSlow = 6,          // WARN: real-time factor below 0.9 (real clock)
+};
+
+// The motors' side of the simulation when they are driven by something other than HAND_COMMAND (the
+// virtual Dynamixel bus of servo_link.hpp). Called on the simulation's thread only; an implementation
+// shared with another thread locks inside.
+class MotorLink {
+ public:
+  virtual ~MotorLink() = default;
+  // The goals the motors are driven with now (called before each physics advance).
+  virtual HandGoals goals() = 0;
+  // What the motors' sensors read after the advance.
+  virtual void report(const std::array<ServoReading, kNumMotors>& readings) = 0;
+  // Instructions received from the driver so far (for the no-traffic warning).
+  virtual int64_t traffic() const = 0;
 };
 
 struct DriverOptions {
@@ -47,7 +67,9 @@ struct DriverOptions {
 
 class DriverNode {
  public:
-  DriverNode(Bus& bus, HandSim& sim, const DriverOptions& options);
+  // Without `link` the motors follow HAND_COMMAND and HAND_STATUS is published (the default); with it they
+  // follow link->goals() and neither channel is touched. `link` must outlive the node.
+  DriverNode(Bus& bus, HandSim& sim, const DriverOptions& options, MotorLink* link = nullptr);
 
   // Stack time of the simulation now, microseconds (simulated time since reset in lockstep).
   int64_t sim_utime() const { return sim_utime_; }
@@ -66,7 +88,7 @@ class DriverNode {
 
   // Counters (also in HAND_STATUS).
   int64_t commands_accepted() const { return filter_.accepted(); }
-  int64_t commands_rejected() const { return filter_.rejected() + commands_.rejected(); }
+  int64_t commands_rejected() const { return filter_.rejected() + (commands_ ? commands_->rejected() : 0); }
   int64_t commands_clamped() const { return filter_.clamped(); }
   int64_t perturbations_applied() const { return perturbations_applied_; }
   int64_t perturbations_rejected() const { return perturbations_rejected_ + perturb_sub_.rejected(); }
@@ -84,13 +106,15 @@ class DriverNode {
   void on_perturbation(const fglcm::perturbation_t& msg);
   void apply_watchdog();
   void update_health();
+  void exchange_with_link_before();
 
   Bus& bus_;
   HandSim& sim_;
   DriverOptions options_;
   CommandFilter filter_;
   CommandWatchdog watchdog_;
-  SafeSubscriber<fglcm::hand_command_t> commands_;
+  MotorLink* link_ = nullptr;
+  std::optional<SafeSubscriber<fglcm::hand_command_t>> commands_;  // not with a link
   SafeSubscriber<fglcm::perturbation_t> perturb_sub_;
   HealthReporter health_;
 
@@ -106,6 +130,9 @@ class DriverNode {
   int64_t overruns_ = 0;
   std::string dropped_participant_;
   std::deque<int64_t> status_times_;  // stack times of the statuses of the last second
+  bool link_torque_seen_ = false;     // link: the driver has turned a servo's torque on
+  int64_t link_traffic_ = 0;
+  double link_traffic_s_ = 0.0;       // simulated time the link's traffic count last changed
 };
 
 }  // namespace fg::sim
