@@ -23,3 +23,14 @@ if(TARGET hw_driver)
   add_dependencies(test_hw_driver_process hw_driver)
   gtest_discover_tests(test_hw_driver_process PROPERTIES LABELS hw_driver RUN_SERIAL TRUE TIMEOUT 60)
 endif()
+
+# Hardware-in-the-loop without hardware: sim_driver --servo-bus pty + hw_driver as processes on a private
+# LCM bus, a scripted grasp through the protocol path (a few seconds of real time).
+if(TARGET hw_driver AND TARGET sim_driver AND TARGET fg_sim_servo_link)
+  add_executable(test_hil_process test_hil_process.cpp)
+  target_link_libraries(test_hil_process PRIVATE fg_sim fg::common GTest::gtest_main)
+  target_compile_definitions(test_hil_process PRIVATE HW_DRIVER_BIN="$<TARGET_FILE:hw_driver>"
+    SIM_DRIVER_BIN="$<TARGET_FILE:sim_driver>" HIL_CONFIG="${FG_SOURCE_DIR}/hw_driver/config/model_q_sim.json")
+  add_dependencies(test_hil_process hw_driver sim_driver)
+  gtest_discover_tests(test_hil_process PROPERTIES LABELS hw_driver RUN_SERIAL TRUE TIMEOUT 90)
+endif()
