@@ -23,7 +23,11 @@ Task
 Running
   --clock real|sim     real time (default) or lockstep simulated time (faster, deterministic)
   --driver sim|hw      simulated hand (default) or the Dynamixel driver (see docs/hw_driver.md)
-  --port DEV           serial port for --driver hw                  (default /dev/ttyUSB0)
+  --port DEV           --driver hw on a real rig: the servos' serial port, e.g. /dev/ttyUSB0 (then neither
+                       the simulator nor tracker_sim is started). Without it, hw_driver drives the
+                       simulated hand's motors as XM430 servos on a pseudo-terminal
+  --hw-config FILE     hw_driver configuration (default hw_driver/config/model_q.json with --port,
+                       hw_driver/config/model_q_sim.json without)
   --out DIR            output folder (default runs/<date>-<object>)
   --lcm-url URL        LCM bus (default: $LCM_DEFAULT_URL or udpm ttl=0 on this host)
   --duration S         stop after S seconds of wall time (default: until the task ends, 600 s cap)
@@ -36,7 +40,7 @@ Monitoring: scripts/lcm_spy.sh (lcm-spy with every project type).
 USAGE
 }
 
-object=cube start=A goal=B sequence="" perturb="" seed=1 clock=real driver=sim port=/dev/ttyUSB0
+object=cube start=A goal=B sequence="" perturb="" seed=1 clock=real driver=sim port="" hw_config=""
 out="" lcm_url="" duration="" do_build=1
 need() { [ $# -ge 2 ] || { echo "launch.sh: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -51,6 +55,7 @@ while [ $# -gt 0 ]; do
     --clock) need "$@"; clock="$2"; shift 2 ;;
     --driver) need "$@"; driver="$2"; shift 2 ;;
     --port) need "$@"; port="$2"; shift 2 ;;
+    --hw-config) need "$@"; hw_config="$2"; shift 2 ;;
     --out) need "$@"; out="$2"; shift 2 ;;
     --lcm-url) need "$@"; lcm_url="$2"; shift 2 ;;
     --duration) need "$@"; duration="$2"; shift 2 ;;
@@ -129,8 +134,41 @@ if [ "$driver" = sim ]; then
   fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
     --object "$object" --seed "$seed" || missing+=(tracker_sim)
+elif [ -n "$port" ]; then
+  # A real rig: the servos are on $port and a camera tracker (not started here) publishes OBJECT_POSE.
+  [ -x "$bin/hw_driver" ] && start_proc hw_driver "$bin/hw_driver" --lcm-url "$lcm_url" --port "$port" \
+    --config "${hw_config:-$root/hw_driver/config/model_q.json}" || missing+=(hw_driver)
+  echo "[launch] real rig on $port: no simulator and no tracker_sim; start the camera tracker (OBJECT_POSE)"
 else
-  [ -x "$bin/hw_driver" ] && start_proc hw_driver "$bin/hw_driver" --lcm-url "$lcm_url" --port "$port" || missing+=(hw_driver)
+  # No hardware: sim_driver presents the MuJoCo hand's motors as XM430 servos on a pseudo-terminal
+  # (symlink in the output folder) and hw_driver drives them through the real protocol path; both read
+  # the same configuration, so servo IDs, offsets and directions agree.
+  hw_config="${hw_config:-$root/hw_driver/config/model_q_sim.json}"
+  servo_link="$out/servo_bus"
+  if [ -L "$servo_link" ]; then rm -f "$servo_link"; fi  # from an earlier run into the same folder
+  if [ -x "$bin/sim_driver" ] && [ -x "$bin/hw_driver" ]; then
+    start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock real --object "$object" \
+      --start "$start" --seed "$seed" --servo-bus pty --servo-link "$servo_link" --servo-config "$hw_config"
+    sim_pid="${pids[-1]}"
+    for _ in $(seq 300); do
+      { [ -e "$servo_link" ] || ! kill -0 "$sim_pid" 2>/dev/null; } && break
+      sleep 0.1
+    done
+    if [ -e "$servo_link" ]; then
+      start_proc hw_driver "$bin/hw_driver" --lcm-url "$lcm_url" --port "$servo_link" --config "$hw_config"
+    else
+      echo "[launch] sim_driver made no servo bus (see $out/sim_driver.log)" >&2
+      missing+=(hw_driver)
+    fi
+  else
+    missing+=(sim_driver/hw_driver)
+  fi
+  if [ -n "$perturb" ]; then
+    [ -x "$bin/fg_perturb" ] && start_proc fg_perturb "$bin/fg_perturb" --lcm-url "$lcm_url" --clock "$clock" \
+      --schedule "$perturb" || missing+=(fg_perturb)
+  fi
+  [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
+    --object "$object" --seed "$seed" || missing+=(tracker_sim)
 fi
 controller_pid=""
 if [ -x "$bin/controller" ]; then
