@@ -447,11 +447,14 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     const double var_m = (st.smm / st.sw - mm.cwiseProduct(mm)).sum();
     const double var_i = (st.sii / st.sw - mi.cwiseProduct(mi)).sum();
     const double cov = (st.smi / st.sw - mm.cwiseProduct(mi)).sum();
-    if (var_m > 75.0 && var_i > 3.0) {
-      out.ncc = cov / std::sqrt(var_m * var_i);
+    // A textured model over a flat observation (a dark palm, a finger) is a mismatch, not "no information":
+    // the sensor-noise floor in the denominator keeps that NCC near zero.
+    if (var_m > 75.0) {
+      out.ncc = cov / std::sqrt(var_m * (var_i + 12.0));
       colour_factor = std::clamp((out.ncc - 0.4) / 0.4, 0.0, 1.0);
     }
   }
+  out.support = support;
   out.quality = support * std::clamp(visible / 0.3, 0.0, 1.0) * colour_factor;
   return out;
 }
@@ -580,7 +583,10 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
   if (!have_best) return make_result(Registration{}, false);
   candidate_C_ = best.T_C_O;
   have_candidate_ = true;
-  good_reinit_frames_ = best.quality >= cfg_.reinit_quality && best.n_inliers >= cfg_.min_inliers
+  // Acquiring asks more than keeping: a pose that explains only part of what it should see (the rest
+  // excused as occluded or missing) is not accepted.
+  good_reinit_frames_ = best.quality >= cfg_.reinit_quality && best.n_inliers >= cfg_.min_inliers &&
+                                best.support >= cfg_.reinit_min_support
                             ? good_reinit_frames_ + 1
                             : 0;
   if (good_reinit_frames_ >= cfg_.reinit_good_frames) {

@@ -33,7 +33,7 @@ struct TrackerConfig {
   int reinit_iterations = 14;        // per re-initialisation hypothesis
   int reinit_hypotheses_per_frame = 6;
   int global_hypotheses = 300;       // random orientations (plus the 24 cube rotations) of the global search
-  int global_scores_per_frame = 6;   // orientations scored per frame (depth-only fit, then colour agreement)
+  int global_scores_per_frame = 10;  // orientations scored per frame (depth-only fit, then colour agreement)
   int global_keep = 3;               // best scored orientations refined after each sweep
   int search_model_points = 300;     // sample budget while scoring
   double occlusion_gate_m = 0.004;   // observed this much in front of the model: an occluder
@@ -57,6 +57,7 @@ struct TrackerConfig {
   int lost_after_bad_frames = 4;     // consecutive bad frames before the track is lost
   double reinit_quality = 0.6;       // a re-initialisation hypothesis must reach this ...
   int reinit_good_frames = 3;        // ... on this many consecutive frames
+  double reinit_min_support = 0.85;  // ... with this share of unoccluded samples agreeing with the depth
   double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
   double max_step_deg = 12.0;
   double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
@@ -111,6 +112,7 @@ class PoseTracker {
     int n_samples = 0;
     int n_occluded = 0;
     double ncc = 0;
+    double support = 0;  // inliers / (inliers + contradicting samples)
   };
   struct Stats;
 
