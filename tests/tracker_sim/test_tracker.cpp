@@ -167,13 +167,18 @@ TEST(Tracker, SimulatorAssetsTrack) {
   // The simulator's generated meshes (the single source of geometry) for every object.
   const std::string dir = FG_TRACKER_ASSET_DIR;
   if (!std::filesystem::exists(dir + "/objects.json")) GTEST_SKIP() << "assets not built in " << dir;
+  int tested = 0;
   for (const std::string& name : object_names()) {
+    // The bunny is optional in the asset build (it comes from an npm package); the others are always made.
+    if (name == "bunny" && !std::filesystem::exists(dir + "/bunny_visual.obj")) continue;
+    ++tested;
     const ObjectMesh mesh = load_object(name, dir);
     const RunResult r = run(mesh, 120, 11);
     EXPECT_EQ(r.count(TrackState::kLost), 0) << name;
     EXPECT_LT(r.median_mm(), 1.0) << name;
     EXPECT_LT(r.median_deg(), 1.0) << name;
   }
+  EXPECT_GE(tested, 4);
 }
 
 }  // namespace
