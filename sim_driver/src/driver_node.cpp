@@ -170,7 +170,7 @@ void DriverNode::tick(int64_t stack_utime) {
     status_times_.push_back(stack_utime);
     while (!status_times_.empty() && status_times_.front() <= stack_utime - 1000000) status_times_.pop_front();
     if (link_ == nullptr) bus_.publish(channels::kHandStatus, make_status(stack_utime));
-    bus_.publish(channels::kSimTruth, make_truth());
+    bus_.publish(channels::kSimTruth, make_truth(stack_utime));
     ++status_seq_;
     while (next_status_utime_ <= sim_utime_) next_status_utime_ += period_us_;
   }
@@ -209,9 +209,9 @@ fglcm::hand_status_t DriverNode::make_status(int64_t stack_utime) const {
   return s;
 }
 
-fglcm::sim_truth_t DriverNode::make_truth() const {
+fglcm::sim_truth_t DriverNode::make_truth(int64_t stack_utime) const {
   fglcm::sim_truth_t t{};
-  t.utime = sim_utime_;
+  t.utime = stack_utime;
   t.step = sim_.steps();
   const std::string& name = sim_.object_name();
   std::memset(t.object_name, 0, sizeof(t.object_name));

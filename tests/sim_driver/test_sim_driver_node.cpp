@@ -254,7 +254,7 @@ TEST(DriverNode, DivergenceIsAFaultInStatusAndHealth) {
   ASSERT_TRUE(rig.sim->diverged());
   EXPECT_EQ(rig.node->driver_state(), hand_status_t::DRIVER_FAULT);
   EXPECT_EQ(rig.node->make_status(0).bus_errors, 1);
-  EXPECT_GT(rig.node->make_truth().sim_warnings, 0);
+  EXPECT_GT(rig.node->make_truth(rig.node->sim_utime()).sim_warnings, 0);
   ASSERT_TRUE(health.has_message());
   EXPECT_EQ(health.latest().severity, health_t::SEV_FAULT);
   EXPECT_EQ(health.latest().code, kHealthDiverged);

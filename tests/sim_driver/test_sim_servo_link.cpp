@@ -162,12 +162,14 @@ TEST(ServoLink, NodeBehindALinkTakesNoCommandPublishesNoStatusButTruthAndHealth)
   // The link turns torque on and moves finger 3: the simulation follows, readings go back to the link.
   link.goals_now[kMotorFinger3] = ServoGoal{0.4, 0.7, 3.0, true};  // short of the cube on its stand
   run(0.6);
+  bus.poll();
   EXPECT_TRUE(sim->pedestal_retraction_scheduled());
   EXPECT_NEAR(link.last[kMotorFinger3].position, 0.4, 0.06);
   EXPECT_TRUE(link.last[kMotorFinger3].torque_enabled);
   EXPECT_GE(link.reports, 180);
   EXPECT_EQ(status.accepted(), 0) << "HAND_STATUS is hw_driver's";
   EXPECT_GE(truth.accepted(), 170);
+  EXPECT_EQ(truth.latest().utime, t) << "SIM_TRUTH is stamped with the stack time given to tick()";
   ASSERT_TRUE(health.has_message());
   EXPECT_EQ(health.latest().code, kHealthOk);
 

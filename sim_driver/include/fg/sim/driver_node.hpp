@@ -99,7 +99,9 @@ class DriverNode {
   HealthReporter& health() { return health_; }
 
   fglcm::hand_status_t make_status(int64_t stack_utime) const;
-  fglcm::sim_truth_t make_truth() const;
+  // Stamped with stack time like HAND_STATUS (= simulated time in lockstep, wall time in real time), so the
+  // tracker's capture times and the scoring line up with everything else on the bus.
+  fglcm::sim_truth_t make_truth(int64_t stack_utime) const;
 
  private:
   void on_command(const fglcm::hand_command_t& msg);
