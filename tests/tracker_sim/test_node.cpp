@@ -33,7 +33,7 @@ TEST(TrackerNode, PublishesValidPosesWithLatency) {
   for (int k = 0; k < 90; ++k) {
     const int64_t t = k * 1000000 / 60;
     const fglcm::sim_truth_t truth = truth_message(motion.at(k), "cube", t - 2000, k);
-    const auto pose = dut.on_frame(t, &truth);
+    const auto pose = dut.on_frame(t, &truth, 0.0, /*lockstep=*/true);
     ASSERT_TRUE(pose.has_value()) << dut.last_error();
     std::string why;
     ASSERT_TRUE(fg::validate(*pose, &why)) << why;
@@ -65,40 +65,50 @@ TEST(TrackerNode, RejectsAndCountsBadTruth) {
   const ScriptedMotion motion(2, cube.bounding_radius());
   TrackerNode dut(cube, config_for(motion));
   const int64_t t = 1000000;
-  EXPECT_FALSE(dut.on_frame(t, nullptr).has_value());
+  EXPECT_FALSE(dut.on_frame(t, nullptr, 0.0, true).has_value());
   EXPECT_EQ(dut.counts().truth_stale, 1);
 
   fglcm::sim_truth_t wrong = truth_message(motion.at(0), "duck", t, 0);
-  EXPECT_FALSE(dut.on_frame(t, &wrong).has_value());
+  EXPECT_FALSE(dut.on_frame(t, &wrong, 0.0, true).has_value());
   EXPECT_NE(dut.last_error().find("object 'duck'"), std::string::npos) << dut.last_error();
 
   fglcm::sim_truth_t nan = truth_message(motion.at(0), "cube", t, 0);
   nan.object_position[2] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(dut.on_frame(t, &nan).has_value());
+  EXPECT_FALSE(dut.on_frame(t, &nan, 0.0, true).has_value());
   EXPECT_NE(dut.last_error().find("non-finite"), std::string::npos) << dut.last_error();
 
   SceneTruth away = motion.at(0);
   away.object_pose_H.translation() = Eigen::Vector3d(0.0, 0.0, 1.5);
   fglcm::sim_truth_t off = truth_message(away, "cube", t, 0);
-  EXPECT_FALSE(dut.on_frame(t, &off).has_value());
+  EXPECT_FALSE(dut.on_frame(t, &off, 0.0, true).has_value());
   EXPECT_NE(dut.last_error().find("off camera"), std::string::npos) << dut.last_error();
 
   fglcm::sim_truth_t big = truth_message(motion.at(0), "cube", t, 0);
   big.geom_size[1][0] = 5.0;
-  EXPECT_FALSE(dut.on_frame(t, &big).has_value());
+  EXPECT_FALSE(dut.on_frame(t, &big, 0.0, true).has_value());
   EXPECT_EQ(dut.counts().truth_rejected, 4);
 
   fglcm::sim_truth_t old = truth_message(motion.at(0), "cube", t - 200000, 0);
-  EXPECT_FALSE(dut.on_frame(t, &old).has_value());
+  EXPECT_FALSE(dut.on_frame(t, &old, 0.0, true).has_value());
   EXPECT_EQ(dut.counts().truth_stale, 2);
   EXPECT_NE(dut.last_error().find("old"), std::string::npos);
 
   // Unsupported geom types (a mesh geom) are left out and counted, the frame still taken.
   fglcm::sim_truth_t mesh_geom = truth_message(motion.at(0), "cube", t, 0);
   mesh_geom.geom_type[2] = 7;
-  EXPECT_TRUE(dut.on_frame(t, &mesh_geom).has_value());
+  EXPECT_TRUE(dut.on_frame(t, &mesh_geom, 0.0, true).has_value());
   EXPECT_EQ(dut.counts().skipped_geoms, 1);
   EXPECT_EQ(dut.counts().frames, 1);
+
+  // Real time: the truth's simulated time is not stack time; age comes from its receive time and the
+  // capture time is now.
+  const fglcm::sim_truth_t sim_time_truth = truth_message(motion.at(1), "cube", 16667, 1);
+  const auto real = dut.on_frame(1700000000000000, &sim_time_truth, 3.0, /*lockstep=*/false);
+  ASSERT_TRUE(real.has_value()) << dut.last_error();
+  EXPECT_EQ(real->capture_utime, 1700000000000000);
+  EXPECT_EQ(real->utime, 1700000000000000 + 35000);
+  EXPECT_FALSE(dut.on_frame(1700000000016667, &sim_time_truth, 80.0, false).has_value());  // received 80 ms ago
+  EXPECT_EQ(dut.counts().truth_stale, 3);
 }
 
 }  // namespace

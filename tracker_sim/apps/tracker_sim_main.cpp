@@ -140,7 +140,14 @@ int do_main(int argc, char** argv) {
   int64_t cpu_n = 0;
   auto last_progress = std::chrono::steady_clock::now();
   while (ticks->next(&tick)) {
-    const auto pose = node->on_frame(tick.utime, truth_sub.has_message() ? &truth_sub.latest() : nullptr);
+    const double truth_age_ms =
+        truth_sub.has_message()
+            ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                        truth_sub.latest_receive_time())
+                  .count()
+            : 0.0;
+    const auto pose = node->on_frame(tick.utime, truth_sub.has_message() ? &truth_sub.latest() : nullptr,
+                                     truth_age_ms, ticks->lockstep());
     if (pose) {
       bus->publish(channels::kObjectPose, *pose);
       cpu_sum += node->last_cpu_ms();

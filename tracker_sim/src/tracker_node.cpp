@@ -46,13 +46,14 @@ TrackerNode::TrackerNode(ObjectMesh mesh, NodeConfig cfg)
   if (!cfg_.frames_dir.empty()) std::filesystem::create_directories(cfg_.frames_dir);
 }
 
-std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, const fglcm::sim_truth_t* truth) {
+std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, const fglcm::sim_truth_t* truth,
+                                                          double truth_age_ms, bool lockstep) {
   if (truth == nullptr) {
     ++counts_.truth_stale;
     last_error_ = "no simulator truth yet";
     return std::nullopt;
   }
-  const double age_ms = static_cast<double>(now_utime - truth->utime) * 1e-3;
+  const double age_ms = lockstep ? static_cast<double>(now_utime - truth->utime) * 1e-3 : truth_age_ms;
   if (age_ms > cfg_.max_truth_age_ms || age_ms < -cfg_.max_truth_age_ms) {
     ++counts_.truth_stale;
     char buf[128];
@@ -70,17 +71,18 @@ std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, con
   counts_.skipped_geoms += conv->skipped_geoms;
   const double c0 = thread_cpu_ms();
   camera_.capture(conv->scene, tracker_.requested_roi(), frame_);
+  const int64_t capture_utime = lockstep ? truth->utime : now_utime;
   frame_.seq = counts_.frames;
-  frame_.capture_utime = truth->utime;
+  frame_.capture_utime = capture_utime;
   last_result_ = tracker_.update(frame_);
   last_cpu_ms_ = thread_cpu_ms() - c0;
   last_scene_ = conv->scene;
-  last_capture_utime_ = truth->utime;
+  last_capture_utime_ = capture_utime;
   last_error_.clear();
 
   fglcm::object_pose_t pose{};
-  pose.capture_utime = truth->utime;
-  pose.utime = truth->utime + static_cast<int64_t>(cfg_.latency_ms * 1e3);
+  pose.capture_utime = capture_utime;
+  pose.utime = capture_utime + static_cast<int64_t>(cfg_.latency_ms * 1e3);
   pose.frame_seq = counts_.frames;
   const Eigen::Vector3d p = last_result_.pose_H.translation();
   const Eigen::Quaterniond q(last_result_.pose_H.linear());

@@ -51,9 +51,12 @@ class TrackerNode {
   // Throws std::runtime_error / std::invalid_argument on an unusable mesh or configuration.
   TrackerNode(ObjectMesh mesh, NodeConfig cfg);
 
-  // One camera frame at stack time now_utime. truth: the newest accepted truth (nullptr if none).
+  // One camera frame at stack time now_utime. truth: the newest accepted truth (nullptr if none), received
+  // truth_age_ms ago. sim_truth_t.utime is simulated time: in lockstep that is the stack time and the capture
+  // time is the truth's; in real time the capture time is now (the image is taken when rendered).
   // Returns the pose to publish, or nullopt when no frame could be taken (no, stale or rejected truth).
-  std::optional<fglcm::object_pose_t> on_frame(int64_t now_utime, const fglcm::sim_truth_t* truth);
+  std::optional<fglcm::object_pose_t> on_frame(int64_t now_utime, const fglcm::sim_truth_t* truth,
+                                               double truth_age_ms, bool lockstep);
   // The downsampled view of the last good truth with the latest estimate (for CAMERA_PREVIEW).
   std::optional<fglcm::camera_preview_t> make_preview();
 
