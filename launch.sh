@@ -136,8 +136,11 @@ if [ "$driver" = sim ]; then
     --object "$object" --seed "$seed" || missing+=(tracker_sim)
 elif [ -n "$port" ]; then
   # A real rig: the servos are on $port and a camera tracker (not started here) publishes OBJECT_POSE.
+  # The bus loop meets its 5 ms cycle on a loaded machine only with real-time priority (docs/hw_driver.md).
+  hw_rt=()
+  [ "$(id -u)" -eq 0 ] && hw_rt=(--rt-priority 20)
   [ -x "$bin/hw_driver" ] && start_proc hw_driver "$bin/hw_driver" --lcm-url "$lcm_url" --port "$port" \
-    --config "${hw_config:-$root/hw_driver/config/model_q.json}" || missing+=(hw_driver)
+    --config "${hw_config:-$root/hw_driver/config/model_q.json}" "${hw_rt[@]}" || missing+=(hw_driver)
   echo "[launch] real rig on $port: no simulator and no tracker_sim; start the camera tracker (OBJECT_POSE)"
 else
   # No hardware: sim_driver presents the MuJoCo hand's motors as XM430 servos on a pseudo-terminal
