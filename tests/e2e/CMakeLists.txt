@@ -3,6 +3,9 @@ if(TARGET sim_driver AND TARGET tracker_sim AND TARGET planner AND TARGET contro
   add_test(NAME e2e.small_rotation_lockstep
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_e2e.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.small_rotation_lockstep PROPERTIES LABELS e2e TIMEOUT 300 RUN_SERIAL TRUE)
+  add_test(NAME e2e.killing_the_tracker_stops_the_controller
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_tracker.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.killing_the_tracker_stops_the_controller PROPERTIES LABELS e2e TIMEOUT 120 RUN_SERIAL TRUE)
 else()
   message(STATUS "e2e: not every process is built yet; the end-to-end test is skipped")
 endif()

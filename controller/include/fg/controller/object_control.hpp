@@ -57,7 +57,7 @@ struct ControlConfig {
   double sigma_t_mm = 2.0;          // translation step sigma_T, mm
   bool center_from_grasp = true;    // T_center = the object's position after the initial grasp
   double center_x = 0.0, center_y = 0.0, center_z = -0.1;  // T_center if not from the grasp, m
-  double pose_stale_ms = 70.0;      // a pose older than this (publish time) stops the controller
+  double pose_stale_ms = 50.0;      // a pose older than this (publish time) stops the controller (3 frames)
   double status_stale_ms = 100.0;   // a motor status older than this stops the controller
   double plan_timeout_ms = 500.0;   // no plan reply within this stops the controller
   double settle_ms = 100.0;         // after an action, wait for a pose captured this much later
