@@ -405,12 +405,14 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     const Eigen::AngleAxisd dr(T.linear() * start.linear().transpose());
     const Eigen::Vector3d dw = dr.angle() * dr.axis();
     const Eigen::Vector3d dt = T.translation() - start.translation();
+    // Depth-only iterations cannot see a slide along a face seen alone: hold translation harder there.
+    const double prior_t = coarse ? cfg_.coarse_prior_translation : cfg_.prior_translation;
     for (int k = 0; k < 3; ++k) {
       H(k, k) += cfg_.prior_rotation;
-      H(k + 3, k + 3) += cfg_.prior_translation;
+      H(k + 3, k + 3) += prior_t;
     }
     gvec.head<3>() += cfg_.prior_rotation * dw;
-    gvec.tail<3>() += cfg_.prior_translation * dt;
+    gvec.tail<3>() += prior_t * dt;
     const double lambda = cfg_.damping * H.diagonal().maxCoeff() + 1e-9;
     H.diagonal().array() += lambda;
     const Vector6d xi = H.ldlt().solve(-gvec);

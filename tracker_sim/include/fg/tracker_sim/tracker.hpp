@@ -48,7 +48,8 @@ struct TrackerConfig {
   double diffuse = 0.55;
   double light_ridge = 0.05;         // shrinkage of the directional-light estimate (per sample)
   double prior_rotation = 3e3;       // motion-prior stiffness on rotation, 1/rad^2 (in depth-weight units)
-  double prior_translation = 1e4;    // motion-prior stiffness on translation, 1/m^2
+  double prior_translation = 1e6;    // motion-prior stiffness on translation, 1/m^2
+  double coarse_prior_translation = 1e7;  // the same during depth-only (re-initialisation) iterations
   double damping = 1e-6;             // Levenberg damping relative to the Hessian diagonal
   int roi_margin_px = 10;            // read-out margin around the predicted object, px
   double inlier_m = 0.003;           // |point-to-plane| below this counts as support
@@ -60,7 +61,7 @@ struct TrackerConfig {
   double reinit_min_support = 0.85;  // ... with this share of unoccluded samples agreeing with the depth
   double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
   double max_step_deg = 12.0;
-  double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
+  double velocity_gain = 0.7;        // constant-velocity prediction gain (0 = none)
 };
 
 struct TrackResult {
