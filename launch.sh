@@ -133,7 +133,8 @@ if [ "$driver" = sim ]; then
       --schedule "$perturb" || missing+=(fg_perturb)
   fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --seed "$seed" || missing+=(tracker_sim)
+    --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 \
+    || missing+=(tracker_sim)
 elif [ -n "$port" ]; then
   # A real rig: the servos are on $port and a camera tracker (not started here) publishes OBJECT_POSE.
   # The bus loop meets its 5 ms cycle on a loaded machine only with real-time priority (docs/hw_driver.md).
@@ -171,7 +172,8 @@ else
       --schedule "$perturb" || missing+=(fg_perturb)
   fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --seed "$seed" || missing+=(tracker_sim)
+    --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 \
+    || missing+=(tracker_sim)
 fi
 controller_pid=""
 if [ -x "$bin/controller" ]; then
