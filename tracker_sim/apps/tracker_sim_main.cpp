@@ -51,7 +51,7 @@ int do_main(int argc, char** argv) {
   std::string lcm_url;
   std::string clock = "real";
   std::string asset_dir = FG_TRACKER_ASSET_DIR;
-  std::string start;
+  std::string start = "A";
   std::string prior_position = "0,0,-0.13";
   double rate_hz = channels::kTrackerRateHz;
   double preview_hz = channels::kPreviewRateHz;
@@ -64,7 +64,8 @@ int do_main(int argc, char** argv) {
   app.add_option("--seed", seed, "sensor-noise seed");
   app.add_option("--asset-dir", asset_dir, "directory of the simulator's generated object assets");
   app.add_option("--start", start,
-                 "known initial orientation: face A-F (cube convention) or w,x,y,z; empty = search SO(3)");
+                 "initial orientation prior: face A-F (cube convention; A = the scenes' placement) or w,x,y,z, "
+                 "or 'search' for none (search SO(3)); a wrong prior is searched around, then globally");
   app.add_option("--prior-position", prior_position, "object position prior x,y,z in the hand frame, m");
   app.add_option("--rate", rate_hz, "camera frame rate, Hz")->check(CLI::Range(1.0, 120.0));
   app.add_option("--latency-ms", cfg.latency_ms, "camera-to-pose pipeline latency added to the capture time, ms")
@@ -89,7 +90,7 @@ int do_main(int argc, char** argv) {
     const std::vector<double> p = parse_numbers(prior_position);
     if (p.size() != 3) throw std::invalid_argument("--prior-position needs x,y,z");
     cfg.prior_position_H = Eigen::Vector3d(p[0], p[1], p[2]);
-    if (!start.empty()) {
+    if (start != "search") {
       Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
       prior.translation() = cfg.prior_position_H;
       if (start.size() == 1) {
