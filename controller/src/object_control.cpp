@@ -231,11 +231,19 @@ void ObjectControl::on_plan(const fglcm::plan_t& plan, const Estimate& est, cons
   // residue of the last action (the plan is recomputed after every action), so it is skipped in favour of
   // the next mode; if every action is that small, the largest is taken.
   const double min_size = want_rotation ? cfg_.min_action_deg * kDeg : 1e-9;
+  // Near theta = 0 the z-x-z decomposition is ill-conditioned: psi and phi can be large and nearly
+  // cancel, and each replan after a psi step returns the opposite phi (seen as yaw actions alternating
+  // +-80 deg). Rz(phi) Rx(theta) Rz(psi) ~ Rz(phi + psi) when theta is negligible, so the two yaw
+  // actions merge into one.
+  std::vector<std::pair<int8_t, double>> actions;
+  if (want_rotation && std::fabs(plan.theta) < min_size) {
+    actions.emplace_back(PT::MODE_ROT_Z, std::remainder(plan.psi + plan.phi, 2.0 * M_PI));
+  } else {
+    for (int i = 0; i < plan.num_actions; ++i) actions.emplace_back(plan.action_mode[i], plan.action_magnitude[i]);
+  }
   double largest = 0.0;
   int8_t largest_mode = PT::MODE_NONE;
-  for (int i = 0; i < plan.num_actions; ++i) {
-    const int8_t m = plan.action_mode[i];
-    const double a = plan.action_magnitude[i];
+  for (const auto& [m, a] : actions) {
     if (!(want_rotation ? is_rotation(m) : is_translation(m)) || std::fabs(a) <= 1e-9) continue;
     if (std::fabs(a) > std::fabs(largest)) {
       largest = a;

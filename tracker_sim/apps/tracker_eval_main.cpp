@@ -93,6 +93,9 @@ int do_main(int argc, char** argv) {
   app.add_option("--camera-azimuth", azimuth, "camera azimuth about the hand's z axis from x (deg)");
   app.add_option("--camera-elevation", elevation, "camera elevation, negative = below the object (deg)");
   app.add_flag("--verbose", verbose, "print one line per frame");
+  double segment_s = 10.0;
+  app.add_option("--segment-s", segment_s, "seconds per full turn of the scripted motion (10 = 36 deg/s; 0.5 = 720 deg/s, a swing)")
+      ->check(CLI::Range(0.1, 1000.0));
   app.add_flag("--unknown-orientation", unknown_orientation,
                "start from a position prior only (search SO(3)) instead of a pose 3 mm / 5 deg off");
   try {
@@ -123,7 +126,9 @@ int do_main(int argc, char** argv) {
   fg::tracker_sim::SyntheticD415 camera(mesh, cam_cfg, T_H_C, seed);
   fg::tracker_sim::SyntheticD415 preview_camera(mesh, cam_cfg, T_H_C, seed + 7777);
   fg::tracker_sim::PoseTracker tracker(mesh, camera.intrinsics(), T_H_C);
-  fg::tracker_sim::ScriptedMotion motion(seed, mesh.bounding_radius());
+  fg::tracker_sim::MotionConfig motion_cfg;
+  motion_cfg.segment_s = segment_s;
+  fg::tracker_sim::ScriptedMotion motion(seed, mesh.bounding_radius(), motion_cfg);
   if (!frames_dir.empty()) std::filesystem::create_directories(frames_dir);
 
   // Prior: the nominal grasp, i.e. the first true pose disturbed by a few mm and degrees (the tracker must

@@ -60,8 +60,8 @@ struct TrackerConfig {
   int reinit_good_frames = 3;        // ... on this many consecutive frames
   double reinit_min_support = 0.85;  // ... with this share of unoccluded samples agreeing with the depth
   double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
-  double max_step_deg = 12.0;
-  double velocity_gain = 0.7;        // constant-velocity prediction gain (0 = none)
+  double max_step_deg = 40.0;
+  double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
 };
 
 struct TrackResult {
