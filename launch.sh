@@ -127,7 +127,7 @@ if [ "$driver" = sim ]; then
     participants=(--participants "tracker_sim,controller${perturb:+,tool}")
   fi
   [ -x "$bin/sim_driver" ] && start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --start "$start" --seed "$seed" "${participants[@]}" || missing+=(sim_driver)
+    --object "$object" --start "$start" --seed "$seed" --pedestal_delay 0.9 "${participants[@]}" || missing+=(sim_driver)
   if [ -n "$perturb" ]; then
     [ -x "$bin/fg_perturb" ] && start_proc fg_perturb "$bin/fg_perturb" --lcm-url "$lcm_url" --clock "$clock" \
       --schedule "$perturb" || missing+=(fg_perturb)

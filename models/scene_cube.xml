@@ -14,10 +14,10 @@
 
   <worldbody>
     <geom name="floor" type="plane" size="0.4 0.4 0.01" pos="0 0 -0.32" class="stand" rgba="0.8 0.8 0.82 1"/>
-    <body name="pedestal" mocap="true" pos="0 0 -0.155">
+    <body name="pedestal" mocap="true" pos="0 0 -0.160">
       <geom name="pedestal" class="stand" type="box" size="0.036 0.028 0.015" pos="0 0 -0.015"/>
     </body>
-    <body name="object" pos="0 0 -0.13">
+    <body name="object" pos="0 0 -0.135">
       <freejoint name="object"/>
       <include file="assets/cube_body.xml"/>
     </body>
