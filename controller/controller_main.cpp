@@ -58,6 +58,7 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("sigma_max_deg", &c.sigma_max_deg, "largest adaptive sigma_R, deg");
   b.add("lambda", &c.lambda, "sigma_R update interpolant, 0..1");
   b.add("min_action_deg", &c.min_action_deg, "plan rotations below this are skipped, deg");
+  b.add("degenerate_theta_deg", &c.degenerate_theta_deg, "merge the yaws of a plan this near theta 0 or pi, deg");
   b.add("tau_r_deg", &c.tau_r_deg, "goal orientation threshold, deg");
   b.add("paper_distance", &c.paper_distance, "use the paper's dist_R for the goal test (default geodesic)");
   b.add("tau_t_mm", &c.tau_t_mm, "goal position threshold, mm");

@@ -66,6 +66,8 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
       cfg_.sigma_max_deg < cfg_.sigma_min_deg || cfg_.lambda < 0 || cfg_.lambda > 1 || !(cfg_.sigma_t_mm > 0) ||
       !(cfg_.planner_step_deg > 0) || cfg_.planner_step_deg > 90 || (cfg_.variant != 0 && cfg_.variant != 1))
     throw std::invalid_argument("ObjectControl: configuration out of range");
+  if (cfg_.degenerate_theta_deg < 0 || cfg_.degenerate_theta_deg > 30)
+    throw std::invalid_argument("ObjectControl: degenerate_theta_deg must be in [0, 30]");
   if (cfg_.min_action_deg < 0 || cfg_.min_action_deg > cfg_.tau_r_deg)
     throw std::invalid_argument("ObjectControl: min_action_deg must be in [0, tau_r_deg]");
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
@@ -235,9 +237,15 @@ void ObjectControl::on_plan(const fglcm::plan_t& plan, const Estimate& est, cons
   // cancel, and each replan after a psi step returns the opposite phi (seen as yaw actions alternating
   // +-80 deg). Rz(phi) Rx(theta) Rz(psi) ~ Rz(phi + psi) when theta is negligible, so the two yaw
   // actions merge into one.
+  // Likewise near theta = +-pi, where Rx(pi) Rz(psi) = Rz(-psi) Rx(pi): the flip goes first and the
+  // yaws merge after it, so the plan does not yaw back and forth around a 180 deg roll.
   std::vector<std::pair<int8_t, double>> actions;
-  if (want_rotation && std::fabs(plan.theta) < min_size) {
+  const double degenerate = cfg_.degenerate_theta_deg * kDeg;
+  if (want_rotation && std::fabs(plan.theta) < std::min(degenerate, cfg_.tau_r_deg * kDeg)) {
     actions.emplace_back(PT::MODE_ROT_Z, std::remainder(plan.psi + plan.phi, 2.0 * M_PI));
+  } else if (want_rotation && M_PI - std::fabs(plan.theta) < degenerate) {
+    actions.emplace_back(PT::MODE_ROT_X, plan.theta);
+    actions.emplace_back(PT::MODE_ROT_Z, std::remainder(plan.phi - plan.psi, 2.0 * M_PI));
   } else {
     for (int i = 0; i < plan.num_actions; ++i) actions.emplace_back(plan.action_mode[i], plan.action_magnitude[i]);
   }

@@ -197,6 +197,27 @@ TEST(ObjectControl, RunsAFaceSequence) {
   EXPECT_EQ(h.dut->goals_reached(), 7);
 }
 
+TEST(ObjectControl, FlipsAndTurnsWithoutYawingBackAndForth) {
+  // A -> F is a 180 deg roll (theta = pi) and F -> A back; A -> quarter yaw has theta = 0. Near both the
+  // z-x-z plan is ill-conditioned; merged, each goal takes a handful of actions.
+  Harness h(controller::parse_face_sequence("F,A"), {}, 0.95, 0.0);
+  ASSERT_TRUE(h.run(40000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_LE(h.dut->last_status().n_actions, 16) << h.log();
+  // No large yaw undone by the next action (the ill-conditioned plans alternated +-80 deg).
+  double last_yaw = 0.0;
+  for (const auto& e : h.events) {
+    const auto at = e.find(": yaw ");
+    if (at == std::string::npos) {
+      if (e.find(": roll ") != std::string::npos) last_yaw = 0.0;
+      continue;
+    }
+    const double yaw = std::stod(e.substr(at + 6));
+    EXPECT_FALSE(std::fabs(yaw) > 45 && std::fabs(last_yaw) > 45 && yaw * last_yaw < 0) << e << "\n" << h.log();
+    last_yaw = yaw;
+  }
+}
+
 TEST(ObjectControl, StopsOnAStalePoseWithinOneHundredMilliseconds) {
   Harness h({controller::parse_orientation_goal("B")});
   for (int i = 0; i < 120; ++i) h.tick();  // grasped and acting

@@ -46,6 +46,9 @@ struct ControlConfig {
   double sigma_max_deg = 95.0;
   double lambda = 0.3;              // interpolant of the sigma_R update (0 = fixed step)
   double min_action_deg = 1.0;      // plan rotations smaller than this are skipped for the next mode, deg
+  // Within this of theta = 0 (capped at tau_r) or theta = +-pi the z-x-z plan is ill-conditioned (psi
+  // and phi large and nearly cancelling): the two yaws are merged into one, deg.
+  double degenerate_theta_deg = 5.0;
   double tau_r_deg = 3.0;           // goal orientation reached, deg
   // The distance of the goal test and of the measured step delta. The paper's dist_R (L2 of the
   // roll/pitch/yaw difference) is singular at pitch +-90 deg, where faces B and D lie (two orientations a
