@@ -88,6 +88,10 @@ echo "[launch] bus: $lcm_url"
 
 pids=()
 names=()
+# The camera preview renders a full frame; in lockstep nobody watches it live and it costs a fifth of
+# the run's wall time, so it is off there (the frames folder still gets a picture every 5 s).
+preview=()
+[ "$clock" = sim ] && preview=(--preview-hz 0)
 start_proc() {  # name, then the command
   local name="$1"; shift
   "$@" >"$out/$name.log" 2>&1 &
@@ -133,7 +137,7 @@ if [ "$driver" = sim ]; then
       --schedule "$perturb" || missing+=(fg_perturb)
   fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 \
+    --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 "${preview[@]}" \
     || missing+=(tracker_sim)
 elif [ -n "$port" ]; then
   # A real rig: the servos are on $port and a camera tracker (not started here) publishes OBJECT_POSE.
@@ -172,7 +176,7 @@ else
       --schedule "$perturb" || missing+=(fg_perturb)
   fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 \
+    --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 "${preview[@]}" \
     || missing+=(tracker_sim)
 fi
 controller_pid=""

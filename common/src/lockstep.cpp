@@ -59,9 +59,15 @@ LockstepMaster::Result LockstepMaster::tick(int64_t utime, int64_t tick, int64_t
   auto last_send = start;
   bus_.publish(channels::kSimClock, msg);
 
+  // A participant must have answered this tick, unless it told us (in its last answer) that it is not due
+  // before a later time: then nothing it does depends on this tick, and waiting for it would only cost a
+  // round trip (with the 200 Hz status ticks that was most of the lockstep overhead).
   auto acked = [&](int8_t p) {
     const auto it = last_ack_.find(p);
-    return it != last_ack_.end() && it->second.tick == tick && it->second.utime == utime;
+    if (it == last_ack_.end()) return false;
+    const auto& a = it->second;
+    if (a.tick == tick && a.utime == utime) return true;
+    return started_ && a.utime < utime && a.next_due_utime > utime;
   };
   for (;;) {
     const bool all = std::all_of(live_.begin(), live_.end(), acked);

@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <future>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -140,20 +141,19 @@ int do_main(int argc, char** argv) {
   double cpu_sum = 0;
   int64_t cpu_n = 0;
   auto last_progress = std::chrono::steady_clock::now();
-  while (ticks->next(&tick)) {
-    const double truth_age_ms =
-        truth_sub.has_message()
-            ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                        truth_sub.latest_receive_time())
-                  .count()
-            : 0.0;
-    const auto pose = node->on_frame(tick.utime, truth_sub.has_message() ? &truth_sub.latest() : nullptr,
-                                     truth_age_ms, ticks->lockstep());
+  // In lockstep the frame is processed on a worker while the simulation steps on: the tracker answers the
+  // capture tick at once and publishes the estimate at its next frame tick, before answering that one.
+  // The estimate's publish time is capture + latency (35 ms, two frames), so it is out long before anyone
+  // may use it, and the run stays deterministic; only wall time is saved. Real time processes inline.
+  std::future<std::optional<fglcm::object_pose_t>> pending;
+  int64_t pending_index = 0;
+  auto finish = [&]() {
+    const auto pose = pending.get();
     if (pose) {
       bus->publish(channels::kObjectPose, *pose);
       cpu_sum += node->last_cpu_ms();
       ++cpu_n;
-      if (preview_every > 0 && tick.index % preview_every == 0) {
+      if (preview_every > 0 && pending_index % preview_every == 0) {
         if (const auto preview = node->make_preview()) bus->publish(channels::kCameraPreview, *preview);
       }
     }
@@ -170,7 +170,6 @@ int do_main(int argc, char** argv) {
       health.ok();
     }
     health.set_counts(truth_sub.accepted(), truth_sub.rejected() + c.truth_rejected, ticks->overruns());
-    health.tick(tick.utime);
     const auto now = std::chrono::steady_clock::now();
     if (now - last_progress >= std::chrono::seconds(5)) {
       last_progress = now;
@@ -182,8 +181,33 @@ int do_main(int argc, char** argv) {
                   static_cast<long long>(c.lost_frames), c.scored > 0 ? c.sum_err_mm / c.scored : 0.0,
                   c.scored > 0 ? c.sum_err_deg / c.scored : 0.0);
     }
+  };
+  while (ticks->next(&tick)) {
+    if (pending.valid()) finish();
+    const double truth_age_ms =
+        truth_sub.has_message()
+            ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                        truth_sub.latest_receive_time())
+                  .count()
+            : 0.0;
+    std::optional<fglcm::sim_truth_t> truth;
+    if (truth_sub.has_message()) truth = truth_sub.latest();
+    const bool lockstep = ticks->lockstep();
+    const int64_t utime = tick.utime;
+    auto frame = [&node, truth, truth_age_ms, utime, lockstep]() {
+      return node->on_frame(utime, truth ? &*truth : nullptr, truth_age_ms, lockstep);
+    };
+    pending_index = tick.index;
+    if (lockstep) {
+      pending = std::async(std::launch::async, frame);
+    } else {
+      pending = std::async(std::launch::deferred, frame);
+      finish();
+    }
+    health.tick(tick.utime);
     ticks->done();
   }
+  if (pending.valid()) finish();
   const std::string reason = ticks->stop_reason();
   ticks->leave();
   const auto& c = node->counts();
