@@ -156,7 +156,8 @@ else
   if [ -L "$servo_link" ]; then rm -f "$servo_link"; fi  # from an earlier run into the same folder
   if [ -x "$bin/sim_driver" ] && [ -x "$bin/hw_driver" ]; then
     start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock real --object "$object" \
-      --start "$start" --seed "$seed" --servo-bus pty --servo-link "$servo_link" --servo-config "$hw_config"
+      --start "$start" --seed "$seed" --pedestal_delay 0.9 --servo-bus pty --servo-link "$servo_link" \
+      --servo-config "$hw_config"
     sim_pid="${pids[-1]}"
     for _ in $(seq 300); do
       { [ -e "$servo_link" ] || ! kill -0 "$sim_pid" 2>/dev/null; } && break
