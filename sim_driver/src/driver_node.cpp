@@ -170,10 +170,12 @@ void DriverNode::tick(int64_t stack_utime) {
     status_times_.push_back(stack_utime);
     while (!status_times_.empty() && status_times_.front() <= stack_utime - 1000000) status_times_.pop_front();
     if (link_ == nullptr) bus_.publish(channels::kHandStatus, make_status(stack_utime));
-    bus_.publish(channels::kSimTruth, make_truth(stack_utime));
     ++status_seq_;
     while (next_status_utime_ <= sim_utime_) next_status_utime_ += period_us_;
   }
+  // Truth on every tick: in lockstep a tick off the status grid exists only because a participant (the
+  // camera) is due then, and it must render the state of that instant, not of the last status tick.
+  bus_.publish(channels::kSimTruth, make_truth(stack_utime));
   update_health();
   health_.tick(stack_utime);
 }

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <mujoco/mujoco.h>
 
 #include "fg/common/bus.hpp"
@@ -130,7 +132,14 @@ TEST(DriverNode, LockstepTicksTheControllerAtExactFrameTimesAndStatusAt200Hz) {
   }
   // 200 Hz status in simulated time: 2 s -> 400 (+1 at t = 0).
   EXPECT_NEAR(static_cast<double>(fc.statuses.size()), 401.0, 1.0);
-  EXPECT_EQ(fc.statuses.size(), fc.truths.size());
+  // Truth at every tick: each status tick, and each frame time a participant is due (the camera renders
+  // the state of that instant), so 401 + the 80 frame times off the 5 ms grid.
+  size_t off_grid = 0;
+  for (const int64_t t : fc.act_times) {
+    if (t % 5000 != 0) ++off_grid;
+    EXPECT_TRUE(std::any_of(fc.truths.begin(), fc.truths.end(), [t](const auto& m) { return m.utime == t; })) << t;
+  }
+  EXPECT_EQ(fc.truths.size(), fc.statuses.size() + off_grid);
   const hand_status_t& last = fc.statuses.back();
   EXPECT_EQ(last.driver_state, hand_status_t::DRIVER_OK);
   EXPECT_GT(last.last_command_seq, 100);
@@ -229,9 +238,10 @@ TEST(DriverNode, PerturbationMovesTheHeldObject) {
   });
   rig.run(3.6);
   ASSERT_GT(fc.truths.size(), 700u);
-  const auto& before = fc.truths[590];  // 2.95 s
+  const auto at = std::find_if(fc.truths.begin(), fc.truths.end(), [](const auto& m) { return m.utime == 2950000; });
+  ASSERT_NE(at, fc.truths.end());  // 2.95 s, before the push
+  const auto& before = *at;
   const auto& after = fc.truths.back();
-  ASSERT_EQ(before.utime, 2950000);
   double d2 = 0;
   for (int i = 0; i < 3; ++i) d2 += std::pow(after.object_position[i] - before.object_position[i], 2);
   EXPECT_GT(std::sqrt(d2), 0.002);  // pushed at least 2 mm (it may fall out: that is fine)
