@@ -12,7 +12,7 @@ const std::array<ChannelInfo, 13>& table() {
        "what the servos report, plus driver health"},
       {kObjectPose, "object_pose_t", "60 Hz", "tracker_sim", "controller",
        "6D pose estimate with capture time and quality"},
-      {kSimTruth, "sim_truth_t", "200 Hz", "sim_driver", "tracker_sim (render), scoring",
+      {kSimTruth, "sim_truth_t", "200 Hz, and every lockstep tick", "sim_driver", "tracker_sim (render), scoring",
        "ground truth: object and hand geom poses; never read by the controller"},
       {kPlanRequest, "plan_request_t", "per modal action", "controller", "planner",
        "plan from the current pose to the goal"},
