@@ -282,39 +282,32 @@ Eigen::Quaterniond ModelQExecutor::orientation() const {
   return history_.mean_orientation(static_cast<std::size_t>(cfg_.pose_window));
 }
 
-double ModelQExecutor::yaw_residual() const {
-  if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
-  const Eigen::Matrix3d R = orientation().toRotationMatrix();
+namespace {
+// The body axis lying most nearly in the plane of hand axes (a, b): its angle in that plane, measured
+// from a toward b, wrapped to the object's face period (+-period/2).
+double planar_residual(const Eigen::Matrix3d& R, int a, int b, double period) {
   int best = 0;
   double best_h = -1.0;
   for (int c = 0; c < 3; ++c) {
-    const double h = std::hypot(R(0, c), R(1, c));
+    const double h = std::hypot(R(a, c), R(b, c));
     if (h > best_h) {
       best_h = h;
       best = c;
     }
   }
-  const double a = std::atan2(R(1, best), R(0, best));
-  const double p = object_.yaw_period;
-  return a - p * std::round(a / p);
+  const double angle = std::atan2(R(b, best), R(a, best));
+  return angle - period * std::round(angle / period);
+}
+}  // namespace
+
+double ModelQExecutor::yaw_residual() const {
+  if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
+  return planar_residual(orientation().toRotationMatrix(), 0, 1, object_.yaw_period);  // about z: x-y plane
 }
 
 double ModelQExecutor::roll_residual() const {
   if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
-  // The body axis nearest the hand's y-z plane: its angle about x, modulo the face period.
-  const Eigen::Matrix3d R = orientation().toRotationMatrix();
-  int best = 0;
-  double best_h = -1.0;
-  for (int c = 0; c < 3; ++c) {
-    const double h = std::hypot(R(1, c), R(2, c));
-    if (h > best_h) {
-      best_h = h;
-      best = c;
-    }
-  }
-  const double a = std::atan2(R(2, best), R(1, best));
-  const double p = object_.yaw_period;
-  return a - p * std::round(a / p);
+  return planar_residual(orientation().toRotationMatrix(), 1, 2, object_.yaw_period);  // about x: y-z plane
 }
 
 void ModelQExecutor::checkpoint() {
