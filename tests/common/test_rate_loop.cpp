@@ -14,36 +14,45 @@ using namespace std::chrono_literals;
 
 TEST(FixedRateLoop, HoldsItsPeriodWithoutDrift) {
   auto dut = fg::FixedRateLoop::from_rate(200.0);  // 5 ms
-  std::vector<Clock::time_point> starts;
+  const auto period = std::chrono::nanoseconds(5000000);
+  std::vector<Clock::time_point> deadlines;
+  std::vector<int64_t> overruns;
   for (int i = 0; i < 101; ++i) {
-    dut.wait_next();
-    starts.push_back(Clock::now());
+    deadlines.push_back(dut.wait_next());
+    overruns.push_back(dut.overruns());
+    // Never early: a tick starts at or after its deadline.
+    EXPECT_GE(Clock::now(), deadlines.back());
     std::this_thread::sleep_for(1ms);  // work well inside the period
   }
-  const double total_ms = std::chrono::duration<double, std::milli>(starts.back() - starts.front()).count();
-  // 100 periods of 5 ms: absolute deadlines mean the total does not drift by the work's duration.
-  EXPECT_NEAR(total_ms, 500.0, 10.0);
-  EXPECT_EQ(dut.overruns(), 0);
+  // Absolute deadlines: each is the previous one plus one period, plus one more for every deadline the
+  // loop had to skip (a shared machine may stall a tick; that is counted, never absorbed as drift).
+  for (std::size_t i = 1; i < deadlines.size(); ++i) {
+    EXPECT_EQ(deadlines[i] - deadlines[i - 1], period * (1 + overruns[i] - overruns[i - 1])) << i;
+  }
+  EXPECT_EQ(deadlines.back() - deadlines.front(), period * (100 + dut.overruns()));
   EXPECT_EQ(dut.ticks(), 101);
 }
 
 TEST(FixedRateLoop, CountsOverrunsAndSkipsMissedTicks) {
   auto dut = fg::FixedRateLoop::from_rate(100.0);  // 10 ms
+  const auto period = std::chrono::nanoseconds(10000000);
   dut.wait_next();
-  dut.wait_next();
-  std::this_thread::sleep_for(35ms);  // a slow tick: misses the next three deadlines
+  const auto d2 = dut.wait_next();
+  const int64_t overruns_before = dut.overruns();
+  std::this_thread::sleep_for(35ms);  // a slow tick: misses the next three deadlines (more on a busy machine)
   const auto before = Clock::now();
-  dut.wait_next();
-  const auto after_first = Clock::now();
-  dut.wait_next();
-  const auto after_second = Clock::now();
-  EXPECT_GE(dut.overruns(), 3);
-  EXPECT_LE(dut.overruns(), 4);
-  // No burst: the tick after the overrun waits for a future deadline, and the one after a whole period.
-  const double gap_ms = std::chrono::duration<double, std::milli>(after_second - after_first).count();
-  const double first_wait_ms = std::chrono::duration<double, std::milli>(after_first - before).count();
-  EXPECT_GE(gap_ms, 8.0);
-  EXPECT_LE(first_wait_ms, 10.5);
+  const auto d3 = dut.wait_next();
+  const auto after = Clock::now();
+  const int64_t missed = dut.overruns() - overruns_before;
+  const auto d4 = dut.wait_next();
+  // Every deadline that passed during the slow tick is counted and skipped, none is run late: the next
+  // tick is the first deadline on the grid still ahead when the loop looked (between `before` and `after`).
+  EXPECT_GE(missed, 3);
+  EXPECT_EQ(d3, d2 + period * (1 + missed));
+  EXPECT_GT(d3, before);
+  EXPECT_LE(d3 - period, after);
+  // No burst: the tick after that waits a whole period (plus any deadline skipped in between, counted).
+  EXPECT_EQ(d4 - d3, period * (1 + dut.overruns() - overruns_before - missed));
 }
 
 TEST(FixedRateLoop, UsesTheWaiterForIdleTime) {

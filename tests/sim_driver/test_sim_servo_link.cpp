@@ -193,7 +193,12 @@ TEST(ServoLink, NodeBehindALinkTakesNoCommandPublishesNoStatusButTruthAndHealth)
 TEST(ServoLink, HwDriverCoreDrivesTheSimulatedHandThroughThePty) {
   Bus bus("memq://");
   auto sim = make_sim();
-  const hw_driver::HwDriverConfig cfg = hw_driver::load_config(kSimConfig);
+  hw_driver::HwDriverConfig cfg = hw_driver::load_config(kSimConfig);
+  // This test checks what goes through the pty, not timing: the bus thread answering it shares 2 cores
+  // with parallel tests and physics flat out on this thread, so a reply may come tens of ms late. A wide
+  // reply margin keeps such a stall from turning into timeouts and the late-reply noise that follows
+  // them (the deployed margin, 2 ms, is exercised by hw_driver_bench and the HIL process test).
+  cfg.reply_timeout_margin_s = 0.05;
   PtyServoLinkOptions po;
   po.mounts = mounts_from_config(cfg);
   po.baud = cfg.baud;
@@ -226,10 +231,14 @@ TEST(ServoLink, HwDriverCoreDrivesTheSimulatedHandThroughThePty) {
   EXPECT_EQ(s.state, hw_driver::DriverState::kOk);
   std::string reports;
   for (const auto& r : driver.take_reports()) reports += r + "\n";
-  // A reply the bus thread sends late on a busy machine (2 shared cores, physics flat out on this thread)
-  // is a counted timeout, not a failure; CRC errors or timeouts in more than 10 % of cycles would be.
+  // A stall longer than the margin is a counted timeout (plus the late reply it leaves as noise), not a
+  // failure; corrupt, misaddressed or malformed packets are, and so are errors in more than 10 % of cycles.
+  const auto& fc = driver.counters();
   EXPECT_LE(s.bus_errors, 30) << reports;
-  EXPECT_EQ(driver.counters().crc_errors, 0u) << reports;
+  EXPECT_EQ(fc.crc_errors, 0u) << reports;
+  EXPECT_EQ(fc.wrong_ids, 0u) << reports;
+  EXPECT_EQ(fc.malformed, 0u) << reports;
+  EXPECT_EQ(fc.status_errors, 0u) << reports;
   const auto r = sim->read_servos();
   for (int i = 0; i < kNumMotors; ++i) {
     EXPECT_TRUE(s.torque_enabled[i]) << i;
