@@ -127,7 +127,7 @@ int do_main(int argc, char** argv) {
     bus = std::make_unique<fg::Bus>(f.lcm_url);
   } catch (const fg::BusError& e) {
     FG_LOG_ERROR("cannot open LCM: %s", e.what());
-    return 1;
+    return 3;  // a dependency could not be opened (docs/ARCHITECTURE.md, exit codes)
   }
   FG_LOG_INFO("serving %s -> %s on %s; config %s", std::string(fg::channels::kPlanRequest).c_str(),
               std::string(fg::channels::kPlan).c_str(), bus->url().c_str(), bind.to_json().dump().c_str());

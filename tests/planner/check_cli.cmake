@@ -81,3 +81,7 @@ expect_match("${ERR}" "translation_axes" "axes message")
 run_expect(2 ${PLANNER} --palm_stroke_deg -5)
 run_expect(2 ${PLANNER} --config ${WORK}/does_not_exist.json)
 run_expect(2 ${PLANNER} --no-such-flag)
+
+# --- a bus that cannot be opened is a missing dependency: exit 3 with the reason.
+run_expect(3 ${PLANNER} --lcm-url "nosuchprovider://")
+expect_match("${ERR}" "cannot open LCM" "bus failure message")
