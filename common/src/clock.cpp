@@ -96,7 +96,7 @@ class LockstepTickSource final : public TickSource {
           in_tick_ = true;
           return true;
         }
-        ack();  // not due: answer at once
+        // Not due: the master does not wait for us (our last ack said when we are next due), so no answer.
         continue;
       }
       bus_.wait_for(std::chrono::milliseconds(50));

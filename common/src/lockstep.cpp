@@ -1,6 +1,7 @@
 #include "fg/common/lockstep.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "fg/common/channels.hpp"
@@ -57,7 +58,6 @@ LockstepMaster::Result LockstepMaster::tick(int64_t utime, int64_t tick, int64_t
       std::chrono::duration<double>(options_.resend_interval_s));
   const auto start = SteadyClock::now();
   auto last_send = start;
-  bus_.publish(channels::kSimClock, msg);
 
   // A participant must have answered this tick, unless it told us (in its last answer) that it is not due
   // before a later time: then nothing it does depends on this tick, and waiting for it would only cost a
@@ -69,7 +69,36 @@ LockstepMaster::Result LockstepMaster::tick(int64_t utime, int64_t tick, int64_t
     if (a.tick == tick && a.utime == utime) return true;
     return started_ && a.utime < utime && a.next_due_utime > utime;
   };
+  std::vector<int8_t> due;  // participants this tick waits for, until each acks
+  for (int8_t p : live_) {
+    if (!acked(p)) due.push_back(p);
+  }
+  // A tick nobody is due at is not published at all: each datagram on udpm wakes every process on the
+  // bus, and at the 200 Hz status ticks that was half of the lockstep traffic. With no participants the
+  // clock is still published (a monitor can follow the simulated time).
+  auto set_due = [&] {
+    result.participants_due_utime = std::numeric_limits<int64_t>::max();
+    for (int8_t p : live_) result.participants_due_utime = std::min(result.participants_due_utime, last_ack_[p].next_due_utime);
+    result.earliest_due_utime = std::min(next_utime, result.participants_due_utime);
+  };
+  if (started_ && !live_.empty() && due.empty()) {
+    set_due();
+    return result;
+  }
+  bus_.publish(channels::kSimClock, msg);
   for (;;) {
+    for (auto it = due.begin(); it != due.end();) {
+      if (acked(*it)) {
+        const double waited = std::chrono::duration<double>(SteadyClock::now() - start).count();
+        WaitStats& w = wait_stats_[*it];
+        ++w.waits;
+        w.total_s += waited;
+        w.max_s = std::max(w.max_s, waited);
+        it = due.erase(it);
+      } else {
+        ++it;
+      }
+    }
     const bool all = std::all_of(live_.begin(), live_.end(), acked);
     if (all) break;
     if (shutdown_requested()) {
@@ -99,10 +128,7 @@ LockstepMaster::Result LockstepMaster::tick(int64_t utime, int64_t tick, int64_t
     bus_.wait_for(std::chrono::milliseconds(2));
   }
   started_ = true;
-  result.earliest_due_utime = next_utime;
-  for (int8_t p : live_) {
-    result.earliest_due_utime = std::min(result.earliest_due_utime, last_ack_[p].next_due_utime);
-  }
+  set_due();
   return result;
 }
 

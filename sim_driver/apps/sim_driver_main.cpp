@@ -237,6 +237,10 @@ int do_main(int argc, char** argv) {
               static_cast<long long>(node.commands_accepted()), static_cast<long long>(node.commands_rejected()),
               static_cast<long long>(node.commands_clamped()), static_cast<long long>(node.perturbations_applied()),
               sim->dropped() ? 1 : 0, sim->diverged() ? 1 : 0);
+  if (fg::parse_clock_mode(cfg.clock) != fg::ClockMode::kReal) {
+    std::printf("sim_driver: lockstep ticks=%lld physics_s=%.3f publish_s=%.3f wait_s=%.3f waits(n/mean_ms/max_ms) %s\n",
+                static_cast<long long>(rep.ticks), rep.physics_s, rep.publish_s, rep.wait_s, rep.waits.c_str());
+  }
 #ifdef FG_SIM_SERVO_BUS
   if (pty) {
     const auto st = pty->stats();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <sstream>
 
 #include "fg/common/clock.hpp"
@@ -83,10 +84,20 @@ LoopReport run_lockstep(Bus& bus, DriverNode& node, const LoopOptions& options) 
   const int64_t sim0 = node.sim_utime();
   auto rtf_wall = wall0;
   int64_t rtf_sim = node.sim_utime();
+  const auto seconds_since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  // SIM_TRUTH only where a participant is due (the camera renders that instant; 60 Hz is plenty for
+  // scoring): at 4 kB a message, each woken reader on udpm made truth on every status tick the largest
+  // single cost of a lockstep tick. With no participants (a bare simulation) it follows every tick.
+  int64_t participants_due = 0;
   while (!shutdown_requested()) {
-    node.tick(node.sim_utime());
+    auto t0 = Clock::now();
+    node.tick(node.sim_utime(), options.participants.empty() || node.sim_utime() >= participants_due);
+    rep.publish_s += seconds_since(t0);
     const int64_t own_next = node.next_status_utime();
+    t0 = Clock::now();
     const auto result = master.tick(node.sim_utime(), rep.ticks++, own_next);
+    rep.wait_s += seconds_since(t0);
+    participants_due = result.participants_due_utime;
     if (result.stopped) break;
     for (int8_t p : result.dropped) {
       node.participant_dropped(process_name(p));
@@ -95,8 +106,10 @@ LoopReport run_lockstep(Bus& bus, DriverNode& node, const LoopOptions& options) 
     if (options.duration_s > 0.0 && node.sim_utime() - sim0 >= static_cast<int64_t>(options.duration_s * 1e6)) break;
     int64_t target = std::min(result.earliest_due_utime, own_next);
     if (target <= node.sim_utime()) target = own_next;
+    t0 = Clock::now();
     node.advance_to(target);
-    const double elapsed = std::chrono::duration<double>(Clock::now() - rtf_wall).count();
+    rep.physics_s += seconds_since(t0);
+    const double elapsed = seconds_since(rtf_wall);
     if (elapsed >= 1.0) {
       node.set_realtime_factor((node.sim_utime() - rtf_sim) * 1e-6 / elapsed);
       rtf_wall = Clock::now();
@@ -104,6 +117,13 @@ LoopReport run_lockstep(Bus& bus, DriverNode& node, const LoopOptions& options) 
     }
   }
   rep.sim_s = (node.sim_utime() - sim0) * 1e-6;
+  for (const auto& [p, w] : master.wait_stats()) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%s%s=%lld/%.2f/%.1f", rep.waits.empty() ? "" : " ", process_name(p).c_str(),
+                  static_cast<long long>(w.waits), w.waits > 0 ? 1e3 * w.total_s / static_cast<double>(w.waits) : 0.0,
+                  1e3 * w.max_s);
+    rep.waits += buf;
+  }
   rep.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   if (rep.wall_s > 0) node.set_realtime_factor(rep.sim_s / rep.wall_s);
   return rep;

@@ -164,7 +164,7 @@ void DriverNode::update_health() {
   health_.set_counts(accepted, commands_rejected() + perturbations_rejected(), overruns_);
 }
 
-void DriverNode::tick(int64_t stack_utime) {
+void DriverNode::tick(int64_t stack_utime, bool publish_truth) {
   if (link_ == nullptr) apply_watchdog();  // behind a link, the servos' own bus watchdog does this
   if (sim_utime_ >= next_status_utime_) {
     status_times_.push_back(stack_utime);
@@ -173,9 +173,9 @@ void DriverNode::tick(int64_t stack_utime) {
     ++status_seq_;
     while (next_status_utime_ <= sim_utime_) next_status_utime_ += period_us_;
   }
-  // Truth on every tick: in lockstep a tick off the status grid exists only because a participant (the
-  // camera) is due then, and it must render the state of that instant, not of the last status tick.
-  bus_.publish(channels::kSimTruth, make_truth(stack_utime));
+  // Truth at the ticks the caller asks for: in real time every tick (the status rate); in lockstep the
+  // ticks a participant (the camera) is due at, which must render the state of that very instant.
+  if (publish_truth) bus_.publish(channels::kSimTruth, make_truth(stack_utime));
   update_health();
   health_.tick(stack_utime);
 }

@@ -132,14 +132,10 @@ TEST(DriverNode, LockstepTicksTheControllerAtExactFrameTimesAndStatusAt200Hz) {
   }
   // 200 Hz status in simulated time: 2 s -> 400 (+1 at t = 0).
   EXPECT_NEAR(static_cast<double>(fc.statuses.size()), 401.0, 1.0);
-  // Truth at every tick: each status tick, and each frame time a participant is due (the camera renders
-  // the state of that instant), so 401 + the 80 frame times off the 5 ms grid.
-  size_t off_grid = 0;
-  for (const int64_t t : fc.act_times) {
-    if (t % 5000 != 0) ++off_grid;
-    EXPECT_TRUE(std::any_of(fc.truths.begin(), fc.truths.end(), [t](const auto& m) { return m.utime == t; })) << t;
-  }
-  EXPECT_EQ(fc.truths.size(), fc.statuses.size() + off_grid);
+  // Truth exactly at the ticks a participant is due at (the camera renders the state of that instant),
+  // and at no other: the status-only ticks carry no truth in lockstep.
+  ASSERT_EQ(fc.truths.size(), fc.act_times.size());
+  for (size_t k = 0; k < fc.act_times.size(); ++k) EXPECT_EQ(fc.truths[k].utime, fc.act_times[k]) << k;
   const hand_status_t& last = fc.statuses.back();
   EXPECT_EQ(last.driver_state, hand_status_t::DRIVER_OK);
   EXPECT_GT(last.last_command_seq, 100);
@@ -237,9 +233,9 @@ TEST(DriverNode, PerturbationMovesTheHeldObject) {
     }
   });
   rig.run(3.6);
-  ASSERT_GT(fc.truths.size(), 700u);
+  ASSERT_GT(fc.truths.size(), 200u);  // 60 Hz in lockstep
   const auto at = std::find_if(fc.truths.begin(), fc.truths.end(), [](const auto& m) { return m.utime == 2950000; });
-  ASSERT_NE(at, fc.truths.end());  // 2.95 s, before the push
+  ASSERT_NE(at, fc.truths.end());  // 2.95 s (frame 177), before the push
   const auto& before = *at;
   const auto& after = fc.truths.back();
   double d2 = 0;

@@ -5,6 +5,7 @@ add_executable(test_tracker_sim
   test_noise.cpp
   test_tracker.cpp
   test_bad_input.cpp
+  test_frame_pipeline.cpp
 )
 target_link_libraries(test_tracker_sim PRIVATE fg_tracker GTest::gtest_main)
 target_compile_definitions(test_tracker_sim PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")

@@ -16,13 +16,13 @@
 #include "fg/common/log.hpp"
 #include "fg/common/safe_subscriber.hpp"
 #include "fg/common/shutdown.hpp"
+#include "fg/tracker_sim/frame_pipeline.hpp"
 #include "fg/tracker_sim/objects.hpp"
 #include "fg/tracker_sim/tracker_node.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
-#include <future>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -141,30 +141,41 @@ int do_main(int argc, char** argv) {
   double cpu_sum = 0;
   int64_t cpu_n = 0;
   auto last_progress = std::chrono::steady_clock::now();
-  // In lockstep the frame is processed on a worker while the simulation steps on: the tracker answers the
-  // capture tick at once and publishes the estimate at its next frame tick, before answering that one.
-  // The estimate's publish time is capture + latency (35 ms, two frames), so it is out long before anyone
-  // may use it, and the run stays deterministic; only wall time is saved. Real time processes inline.
-  std::future<std::optional<fglcm::object_pose_t>> pending;
-  int64_t pending_index = 0;
+  // In lockstep the frames are processed on a worker, in order, while the simulation steps on: the tracker
+  // answers a capture tick as soon as the frame is queued, and publishes each estimate before answering the
+  // last tick before its publish time (capture + latency: 35 ms, so two frames may be in flight). Nobody
+  // may use an estimate before its publish time, so the run stays deterministic; only wall time is saved.
+  // Real time processes each frame inline.
+  struct FrameOut {  // everything the main thread reports about a frame, taken on the worker
+    std::optional<fglcm::object_pose_t> pose;
+    std::optional<fglcm::camera_preview_t> preview;
+    tracker_sim::TrackState state = tracker_sim::TrackState::kInitializing;
+    double quality = 0.0;
+    double cpu_ms = 0.0;
+    tracker_sim::NodeCounts counts;
+    std::string error;
+  };
+  const bool lockstep = ticks->lockstep();
+  const std::size_t max_in_flight = lockstep ? tracker_sim::frames_in_flight(cfg.latency_ms, 1e3 / rate_hz) : 0;
+  tracker_sim::FramePipeline<FrameOut> pipeline(lockstep);
+  double blocked_s = 0.0;  // lockstep: wall time the main thread waited for the worker
   auto finish = [&]() {
-    const auto pose = pending.get();
-    if (pose) {
-      bus->publish(channels::kObjectPose, *pose);
-      cpu_sum += node->last_cpu_ms();
+    const auto t_wait = std::chrono::steady_clock::now();
+    const FrameOut f = pipeline.pop();
+    blocked_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
+    if (f.pose) {
+      bus->publish(channels::kObjectPose, *f.pose);
+      cpu_sum += f.cpu_ms;
       ++cpu_n;
-      if (preview_every > 0 && pending_index % preview_every == 0) {
-        if (const auto preview = node->make_preview()) bus->publish(channels::kCameraPreview, *preview);
-      }
+      if (f.preview) bus->publish(channels::kCameraPreview, *f.preview);
     }
-    const auto& c = node->counts();
-    if (!pose) {
-      health.set(fglcm::health_t::SEV_WARN, node->last_error().rfind("truth rejected", 0) == 0 ? kCodeTruthRejected
-                                                                                                 : kCodeNoTruth,
-                 node->last_error());
-    } else if (node->state() == tracker_sim::TrackState::kLost || node->state() == tracker_sim::TrackState::kReinit) {
+    const auto& c = f.counts;
+    if (!f.pose) {
+      health.set(fglcm::health_t::SEV_WARN, f.error.rfind("truth rejected", 0) == 0 ? kCodeTruthRejected : kCodeNoTruth,
+                 f.error);
+    } else if (f.state == tracker_sim::TrackState::kLost || f.state == tracker_sim::TrackState::kReinit) {
       health.set(fglcm::health_t::SEV_WARN, kCodeLost, "track lost, re-initialising");
-    } else if (node->state() == tracker_sim::TrackState::kInitializing) {
+    } else if (f.state == tracker_sim::TrackState::kInitializing) {
       health.set(fglcm::health_t::SEV_WARN, kCodeSearching, "searching for the object");
     } else {
       health.ok();
@@ -175,15 +186,14 @@ int do_main(int argc, char** argv) {
       last_progress = now;
       FG_LOG_INFO("frames=%lld state=%s quality=%.2f cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld "
                   "score_mean_mm=%.2f score_mean_deg=%.2f",
-                  static_cast<long long>(c.frames), tracker_sim::to_string(node->state()),
-                  node->last_result().quality, cpu_n > 0 ? cpu_sum / cpu_n : 0.0,
-                  static_cast<long long>(c.truth_stale), static_cast<long long>(c.truth_rejected + truth_sub.rejected()),
+                  static_cast<long long>(c.frames), tracker_sim::to_string(f.state), f.quality,
+                  cpu_n > 0 ? cpu_sum / cpu_n : 0.0, static_cast<long long>(c.truth_stale),
+                  static_cast<long long>(c.truth_rejected + truth_sub.rejected()),
                   static_cast<long long>(c.lost_frames), c.scored > 0 ? c.sum_err_mm / c.scored : 0.0,
                   c.scored > 0 ? c.sum_err_deg / c.scored : 0.0);
     }
   };
   while (ticks->next(&tick)) {
-    if (pending.valid()) finish();
     const double truth_age_ms =
         truth_sub.has_message()
             ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
@@ -192,25 +202,33 @@ int do_main(int argc, char** argv) {
             : 0.0;
     std::optional<fglcm::sim_truth_t> truth;
     if (truth_sub.has_message()) truth = truth_sub.latest();
-    const bool lockstep = ticks->lockstep();
     const int64_t utime = tick.utime;
-    auto frame = [&node, truth, truth_age_ms, utime, lockstep]() {
-      return node->on_frame(utime, truth ? &*truth : nullptr, truth_age_ms, lockstep);
-    };
-    pending_index = tick.index;
-    if (lockstep) {
-      pending = std::async(std::launch::async, frame);
-    } else {
-      pending = std::async(std::launch::deferred, frame);
-      finish();
-    }
+    const bool want_preview = preview_every > 0 && tick.index % preview_every == 0;
+    tracker_sim::TrackerNode* n = node.get();
+    pipeline.submit([n, truth, truth_age_ms, utime, lockstep, want_preview]() {
+      FrameOut f;
+      f.pose = n->on_frame(utime, truth ? &*truth : nullptr, truth_age_ms, lockstep);
+      if (f.pose && want_preview) f.preview = n->make_preview();
+      f.state = n->state();
+      f.quality = n->last_result().quality;
+      f.cpu_ms = n->last_cpu_ms();
+      f.counts = n->counts();
+      f.error = n->last_error();
+      return f;
+    });
+    while (pipeline.in_flight() > max_in_flight) finish();
     health.tick(tick.utime);
     ticks->done();
   }
-  if (pending.valid()) finish();
+  while (pipeline.in_flight() > 0) finish();
   const std::string reason = ticks->stop_reason();
   ticks->leave();
   const auto& c = node->counts();
+  if (lockstep) {
+    FG_LOG_INFO("lockstep: %zu frames in flight at most; waited %.3f s in all for frames still being processed "
+                "(%.2f ms a frame)",
+                max_in_flight, blocked_s, c.frames > 0 ? 1e3 * blocked_s / static_cast<double>(c.frames) : 0.0);
+  }
   FG_LOG_INFO("stopped (%s): frames=%lld cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld png=%lld "
               "score: tracked=%lld mean_mm=%.2f mean_deg=%.2f max_mm=%.2f max_deg=%.2f",
               reason.empty() ? "signal" : reason.c_str(), static_cast<long long>(c.frames),

@@ -320,7 +320,9 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
     const Eigen::Vector3f arm = p - t;
     twist_row(arm, n, J);
     const Eigen::Matrix<double, 6, 1> Jd = J.cast<double>();
-    H.selfadjointView<Eigen::Upper>().rankUpdate(Jd, static_cast<double>(w));
+    // A plain fixed-size outer product: Eigen unrolls it; rankUpdate on a 6x6 goes through its generic
+    // kernel and cost 13 % of a frame (perf, tracker_eval).
+    H.noalias() += (Jd * static_cast<double>(w)) * Jd.transpose();
     g.noalias() += Jd * static_cast<double>(w * r);
 
     // Photometric term at the exact projection (bilinear), only where depth confirmed the object.
@@ -335,12 +337,14 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
     const Eigen::Vector3f pred = s.albedo * shade;
     const Eigen::Vector3d md = pred.cast<double>();
     const Eigen::Vector3d id = I.cast<double>();
-    for (int c = 0; c < 3; ++c) {
+    {
+      // One row per colour channel, albedo_c * [1, cos, n]: their normal equations sum to one outer product
+      // weighted by sum_c albedo_c^2, and a right-hand side weighted by sum_c albedo_c * I_c.
       Eigen::Matrix<double, 5, 1> row;
       row << 1.0, cosv, n.x(), n.y(), n.z();
-      row *= s.albedo[c];
-      st.light_AtA.selfadjointView<Eigen::Upper>().rankUpdate(row, 1.0);
-      st.light_Atb += row * id[c];
+      const Eigen::Vector3d a = s.albedo.cast<double>();
+      st.light_AtA.noalias() += (row * a.squaredNorm()) * row.transpose();
+      st.light_Atb += row * a.dot(id);
     }
     st.sw += 1;
     st.sm += md;
@@ -358,11 +362,11 @@ void PoseTracker::accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, do
       const float w2 = (arc < huber_c ? 1.0F : huber_c / arc) * wc * s.colour_weight;
       twist_row(arm, G, J);
       const Eigen::Matrix<double, 6, 1> Jc = J.cast<double>();
-      H.selfadjointView<Eigen::Upper>().rankUpdate(Jc, static_cast<double>(w2));
+      H.noalias() += (Jc * static_cast<double>(w2)) * Jc.transpose();
       g.noalias() += Jc * static_cast<double>(w2 * rc);
     }
   }
-  st.H += H.selfadjointView<Eigen::Upper>();
+  st.H += H;
   st.g += g;
 }
 
@@ -385,7 +389,7 @@ PoseTracker::Registration PoseTracker::register_pose(const Eigen::Isometry3d& st
     // Lighting (exposure, ring light, one unknown directional light) over the depth inliers; the ridge keeps
     // it near the ring-light model when the visible surface cannot tell the terms apart.
     if (st.sw > 20) {
-      Eigen::Matrix<double, 5, 5> A = st.light_AtA.selfadjointView<Eigen::Upper>();
+      Eigen::Matrix<double, 5, 5> A = st.light_AtA;
       Eigen::Matrix<double, 5, 1> b = st.light_Atb;
       const double k = st.sw;
       const double ridge[5] = {1e-3, 1e-3, cfg_.light_ridge, cfg_.light_ridge, cfg_.light_ridge};

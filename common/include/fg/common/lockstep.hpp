@@ -32,6 +32,7 @@ class LockstepMaster {
 
   struct Result {
     int64_t earliest_due_utime = 0;  // the earliest time any live participant next needs a tick
+    int64_t participants_due_utime = 0;  // the earliest time any live participant next needs a tick (INT64_MAX: none)
     std::vector<int8_t> dropped;     // participants dropped during this tick (timed out)
     bool stopped = false;            // shutdown was requested while waiting
   };
@@ -42,6 +43,13 @@ class LockstepMaster {
   const std::vector<int8_t>& live() const { return live_; }
   int64_t dropped_total() const { return dropped_total_; }
   int64_t acks_rejected() const { return acks_.rejected(); }
+  // How long the master waited for each participant at the ticks it was due (diagnostics of the rtf).
+  struct WaitStats {
+    int64_t waits = 0;      // ticks at which it was due
+    double total_s = 0.0;   // wall time from the tick's publication to its ack, summed
+    double max_s = 0.0;
+  };
+  const std::map<int8_t, WaitStats>& wait_stats() const { return wait_stats_; }
 
  private:
   Bus& bus_;
@@ -50,6 +58,7 @@ class LockstepMaster {
   std::map<int8_t, fglcm::sim_ack_t> last_ack_;
   SafeSubscriber<fglcm::sim_ack_t> acks_;
   bool started_ = false;
+  std::map<int8_t, WaitStats> wait_stats_;
   int64_t dropped_total_ = 0;
 };
 

@@ -24,6 +24,11 @@ struct LoopReport {
   int64_t overruns = 0;     // real time: missed deadlines
   double skipped_s = 0.0;   // real time: simulated time skipped after falling more than 0.1 s behind
   int64_t participants_dropped = 0;
+  // Lockstep: where the wall time went (the rest is start-up and bookkeeping).
+  double physics_s = 0.0;  // stepping MuJoCo
+  double publish_s = 0.0;  // building and publishing status and truth
+  double wait_s = 0.0;     // waiting for the participants' acks (their work and the bus round trips)
+  std::string waits;       // per participant: "name=waits/mean_ms/max_ms", space-separated
 };
 
 // Real time: a fixed-rate loop at the status rate steps physics (whole 1 ms steps) to the wall clock,

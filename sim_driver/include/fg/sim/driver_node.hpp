@@ -73,9 +73,10 @@ class DriverNode {
 
   // Stack time of the simulation now, microseconds (simulated time since reset in lockstep).
   int64_t sim_utime() const { return sim_utime_; }
-  // Handles what is due at the current simulated time: watchdog, then status and truth if their period
-  // came. `stack_utime` stamps HAND_STATUS (wall time in real mode, = sim time in lockstep).
-  void tick(int64_t stack_utime);
+  // Handles what is due at the current simulated time: watchdog, status if its period came, and truth if
+  // `publish_truth` (every tick in real time; in lockstep only where a participant is due).
+  // `stack_utime` stamps HAND_STATUS and SIM_TRUTH (wall time in real mode, = sim time in lockstep).
+  void tick(int64_t stack_utime, bool publish_truth = true);
   // Steps physics to simulated time `utime` (>= sim_utime()).
   void advance_to(int64_t utime);
   // Next simulated time a status is due, microseconds.
