@@ -56,6 +56,7 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
   std::vector<TruthAt> truth;
   std::vector<fglcm::object_pose_t> poses;
   std::vector<fglcm::controller_status_t> status;
+  int64_t first_status_wall = 0, last_status_wall = 0;  // log receive times, microseconds
   for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
     if (e->channel == channels::kSimTruth) {
       fglcm::sim_truth_t m;
@@ -67,7 +68,11 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
       if (decode(e, &m) && m.tracking_state == fglcm::object_pose_t::STATE_TRACKING) poses.push_back(m);
     } else if (e->channel == channels::kControllerStatus) {
       fglcm::controller_status_t m;
-      if (decode(e, &m)) status.push_back(m);
+      if (decode(e, &m)) {
+        status.push_back(m);
+        if (first_status_wall == 0) first_status_wall = e->timestamp;
+        last_status_wall = e->timestamp;
+      }
     }
   }
   s.n_truth = static_cast<int64_t>(truth.size());
@@ -98,6 +103,8 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
   if (status.empty() || truth.empty()) return s;
   const int64_t t0 = status.front().utime;
   s.total_time_s = (status.back().utime - t0) * 1e-6;
+  s.wall_time_s = (last_status_wall - first_status_wall) * 1e-6;
+  s.realtime_factor = s.wall_time_s > 0.0 ? s.total_time_s / s.wall_time_s : 0.0;
   const auto& last = status.back();
   s.n_actions = last.n_actions;
   s.n_regrasps = last.n_regrasps;

@@ -83,6 +83,8 @@ int do_main(int argc, char** argv) {
   j["tracker_err_deg"] = s.tracker_err_deg;
   j["tracker_err_mm"] = s.tracker_err_mm;
   j["total_time_s"] = s.total_time_s;
+  j["wall_time_s"] = s.wall_time_s;
+  j["realtime_factor"] = s.realtime_factor;
   j["plan_time_s"] = result.value("plan_time_s", 0.0);
   j["n_actions"] = s.n_actions;
   j["n_regrasps"] = s.n_regrasps;
@@ -111,9 +113,9 @@ int do_main(int argc, char** argv) {
                 (sequence.empty() ? goal : sequence).c_str(), success ? "success" : "FAILED", s.final_err_deg);
   controller::plot_trajectory(s, out + "/trajectory.png", title);
   std::printf("success=%d final_err_deg=%.2f final_pos_err_mm=%.2f tracker_err_deg=%.2f total_time_s=%.1f "
-              "n_actions=%lld n_regrasps=%lld drops=%d\n",
+              "n_actions=%lld n_regrasps=%lld drops=%d rtf=%.2f\n",
               success ? 1 : 0, s.final_err_deg, s.final_pos_err_mm, s.tracker_err_deg, s.total_time_s,
-              static_cast<long long>(s.n_actions), static_cast<long long>(s.n_regrasps), s.dropped ? 1 : 0);
+              static_cast<long long>(s.n_actions), static_cast<long long>(s.n_regrasps), s.dropped ? 1 : 0, s.realtime_factor);
   return success ? 0 : 1;
 }
 

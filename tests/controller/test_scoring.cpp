@@ -64,7 +64,7 @@ TEST(Scoring, ScoresASyntheticRun) {
                         : (k < 540 ? fglcm::controller_status_t::PHASE_ORIENT : fglcm::controller_status_t::PHASE_DONE);
       st.active_mode = (k / 60) % 2 ? fglcm::plan_t::MODE_ROT_Z : fglcm::plan_t::MODE_ROT_X;
       st.n_actions = k / 30;
-      write(log, channels::kControllerStatus, t, st);
+      write(log, channels::kControllerStatus, 1700000000000000 + t / 4, st);  // logged at 4x real time
     }
   }
   const auto s = controller::score_log(path, {controller::parse_orientation_goal("B")});
@@ -76,6 +76,8 @@ TEST(Scoring, ScoresASyntheticRun) {
   EXPECT_NEAR(s.goals[0].err_deg, 2.0, 0.05);
   EXPECT_NEAR(s.goals[0].reached_t, 9.0, 0.05);
   EXPECT_NEAR(s.total_time_s, 10.0, 0.01);
+  EXPECT_NEAR(s.wall_time_s, 2.5, 0.01);  // from the log's receive times
+  EXPECT_NEAR(s.realtime_factor, 4.0, 0.02);
   EXPECT_NEAR(s.final_pos_err_mm, 1.0 - 30.0 / 480.0, 0.05);  // drift since the grasp ended
   EXPECT_FALSE(s.dropped);
   EXPECT_EQ(s.n_actions, 20);

@@ -40,6 +40,8 @@ struct Score {
   double tracker_err_deg = -1.0;    // median estimate-vs-truth angle (at capture time), deg
   double tracker_err_mm = -1.0;     // median estimate-vs-truth distance, mm
   double total_time_s = 0.0;        // stack time from the first to the last controller status, s
+  double wall_time_s = 0.0;         // wall time over the same span (the log's receive times), s
+  double realtime_factor = 0.0;     // total_time_s / wall_time_s: 1 in real time, the speed-up in lockstep
   bool dropped = false;             // truth says the object fell
   int64_t n_truth = 0, n_poses = 0, n_status = 0;
   int64_t n_actions = 0, n_regrasps = 0, n_recoveries = 0, overruns = 0;
