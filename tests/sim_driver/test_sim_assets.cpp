@@ -199,5 +199,30 @@ TEST(GeneratedObjects, AreHandSizedWithRealisticMassAndDecomposed) {
   }
 }
 
+
+// The sphere's texture must change under every turn about its pole (the equirectangular image shifted by
+// a whole number of columns), or the tracker cannot tell such a turn: the bands and meridians repeat every
+// 60 deg, the spots break that and every other symmetry.
+TEST(SphereTexture, NoTurnAboutThePoleLooksTheSame) {
+  const cv::Mat tex = sphere_texture(512, 256);
+  ASSERT_EQ(tex.cols, 512);
+  ASSERT_EQ(tex.rows, 256);
+  double least = 1e9;
+  int worst_deg = 0;
+  for (int deg = 15; deg <= 345; deg += 15) {
+    const int shift = deg * tex.cols / 360;
+    cv::Mat turned;
+    cv::hconcat(tex.colRange(shift, tex.cols), tex.colRange(0, shift), turned);
+    cv::Mat diff;
+    cv::absdiff(tex, turned, diff);
+    cv::Mat grey;
+    cv::transform(diff, grey, cv::Matx13f(1.F, 1.F, 1.F));  // summed over the channels
+    const double changed = cv::countNonZero(grey > 90) / static_cast<double>(grey.total());
+    if (changed < least) least = changed, worst_deg = deg;
+  }
+  // A spot is about 0.6 % of the image; every turn must move several of them onto something else.
+  EXPECT_GT(least, 0.02) << "a turn of " << worst_deg << " deg leaves the texture almost unchanged";
+}
+
 }  // namespace
 }  // namespace fg::assets

@@ -101,8 +101,12 @@ cv::Mat sphere_texture(int width, int height) {
       img.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(c[0]), static_cast<uchar>(c[1]), static_cast<uchar>(c[2]));
     }
   }
+  // One dark spot every 45 deg of longitude, at latitudes that no turn about the pole maps onto themselves
+  // (the bands and meridians repeat every 60 deg; spots at mirrored latitudes made the whole texture
+  // repeat every 180 deg, so a tracker could not tell a half turn).
+  const int spot_row[8] = {1, 3, 2, 4, 3, 1, 4, 2};
   for (int i = 0; i < 8; ++i) {
-    const cv::Point centre((i * 37 % 8) * width / 8 + width / 16, (1 + i % 4) * height / 5);
+    const cv::Point centre(i * width / 8 + width / 16, spot_row[i] * height / 5);
     cv::circle(img, centre, height / 25, cv::Scalar(20, 20, 20), cv::FILLED, cv::LINE_AA);
   }
   return img;
