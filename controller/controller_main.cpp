@@ -82,6 +82,7 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
 class PoseQueue {
  public:
   void push(const fglcm::object_pose_t& p) {
+    newest_capture_ = std::max(newest_capture_, p.capture_utime);
     q_.push_back(p);
     if (q_.size() > 64) q_.pop_front();
   }
@@ -92,10 +93,13 @@ class PoseQueue {
     }
     return newest_;
   }
+  // Capture time of the newest pose received, usable or not (0: none yet).
+  int64_t newest_capture_utime() const { return newest_capture_; }
 
  private:
   std::deque<fglcm::object_pose_t> q_;
   std::optional<fglcm::object_pose_t> newest_;
+  int64_t newest_capture_ = 0;
 };
 
 void write_result(const std::string& out_dir, const Options& o, const controller::ObjectControl& ctl,
@@ -220,6 +224,7 @@ int do_main(int argc, char** argv) {
     controller::TickInput in;
     in.now_utime = tick.utime;
     in.pose = poses.newest_usable(tick.utime);
+    in.newest_capture_utime = poses.newest_capture_utime();
     if (status_sub.has_message()) in.status = status_sub.latest();
     if (reply && reply->request_id == last_request_id) in.plan = reply;
     reply.reset();

@@ -159,8 +159,11 @@ bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
     return true;
   }
   const auto& p = *in.pose;
-  if ((now - p.utime) * 1e-3 > cfg_.pose_stale_ms && (started || since_start_s > cfg_.startup_timeout_s)) {
-    stop(CS::STOP_STALE_POSE, fmt("newest pose is %.0f ms old", (now - p.utime) * 1e-3), out);
+  // Liveness by capture time of the newest arrival, not by the usable pose: the latter lags by the
+  // tracker's latency, so it would notice a dead tracker that much later.
+  const int64_t newest_capture = std::max(in.newest_capture_utime, p.capture_utime);
+  if ((now - newest_capture) * 1e-3 > cfg_.pose_stale_ms && (started || since_start_s > cfg_.startup_timeout_s)) {
+    stop(CS::STOP_STALE_POSE, fmt("newest pose is %.0f ms old (captured then)", (now - newest_capture) * 1e-3), out);
     return false;
   }
   if (started && p.tracking_state != fglcm::object_pose_t::STATE_TRACKING) {

@@ -76,6 +76,7 @@ struct Harness {
   std::mt19937 rng{3};
   std::deque<fglcm::object_pose_t> in_flight;  // captured, not yet published
   std::optional<fglcm::object_pose_t> newest;
+  int64_t newest_capture = 0;  // received at once; usable only at its publish time
   std::optional<fglcm::plan_t> reply;
   int64_t now = 0;
   bool tracker_alive = true;
@@ -108,6 +109,7 @@ struct Harness {
       p.tracking_state = fglcm::object_pose_t::STATE_TRACKING;
       p.quality = 0.9;
       in_flight.push_back(p);
+      newest_capture = now;
     }
     while (!in_flight.empty() && in_flight.front().utime <= now) {
       newest = in_flight.front();
@@ -116,6 +118,7 @@ struct Harness {
     controller::TickInput in;
     in.now_utime = now;
     in.pose = newest;
+    in.newest_capture_utime = newest_capture;
     in.status = status();
     in.plan = reply;
     reply.reset();
@@ -222,8 +225,7 @@ TEST(ObjectControl, StopsOnAStalePoseWithinOneHundredMilliseconds) {
   Harness h({controller::parse_orientation_goal("B")});
   for (int i = 0; i < 120; ++i) h.tick();  // grasped and acting
   ASSERT_NE(h.dut->phase(), CS::PHASE_STOPPED);
-  h.tracker_alive = false;
-  h.in_flight.clear();
+  h.tracker_alive = false;  // right after a capture: the worst case; what was in flight still arrives
   const int64_t killed = h.now;
   while (!h.tick().finished && h.now - killed < 1000000) {
   }
@@ -233,6 +235,20 @@ TEST(ObjectControl, StopsOnAStalePoseWithinOneHundredMilliseconds) {
   const auto a = h.tick().command.goal_position;
   const auto b = h.tick().command.goal_position;
   EXPECT_EQ(a, b);
+}
+
+TEST(ObjectControl, RidesOutThreeMissedFrames) {
+  Harness h({controller::parse_orientation_goal("B")});
+  for (int i = 0; i < 120; ++i) h.tick();
+  ASSERT_NE(h.dut->phase(), CS::PHASE_STOPPED);
+  for (int gap = 0; gap < 3; ++gap) {  // a busy machine: the tracker skips three frames, then goes on
+    h.tracker_alive = false;
+    for (int i = 0; i < 3; ++i) h.tick();
+    h.tracker_alive = true;
+    for (int i = 0; i < 30; ++i) h.tick();
+  }
+  EXPECT_NE(h.dut->phase(), CS::PHASE_STOPPED) << h.log();
+  EXPECT_NE(h.dut->stop_reason(), CS::STOP_STALE_POSE) << h.log();
 }
 
 TEST(ObjectControl, StopsOnPlannerSilenceLostTrackAndDriverFault) {

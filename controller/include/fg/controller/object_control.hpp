@@ -60,7 +60,9 @@ struct ControlConfig {
   double sigma_t_mm = 2.0;          // translation step sigma_T, mm
   bool center_from_grasp = true;    // T_center = the object's position after the initial grasp
   double center_x = 0.0, center_y = 0.0, center_z = -0.1;  // T_center if not from the grasp, m
-  double pose_stale_ms = 50.0;      // a pose older than this (publish time) stops the controller (3 frames)
+  // No pose captured within this long has arrived: the tracker is silent, stop. 80 ms tolerates three
+  // missed frames and, with a tick every 16.7 ms, stops within 97 ms of the tracker's death.
+  double pose_stale_ms = 80.0;
   double status_stale_ms = 100.0;   // a motor status older than this stops the controller
   double plan_timeout_ms = 500.0;   // no plan reply within this stops the controller
   double settle_ms = 100.0;         // after an action, wait for a pose captured this much later
@@ -74,6 +76,9 @@ struct ControlConfig {
 struct TickInput {
   int64_t now_utime = 0;
   std::optional<fglcm::object_pose_t> pose;     // newest pose whose publish time has passed
+  // Capture time of the newest pose received at all (its publish time may not have come yet), 0 if none:
+  // the tracker's liveness. Left 0, the usable pose's capture time stands in.
+  int64_t newest_capture_utime = 0;
   std::optional<fglcm::hand_status_t> status;   // newest motor status
   std::optional<fglcm::plan_t> plan;            // a plan reply that arrived since the last tick
 };
