@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fg/modes/model_q_modes.hpp"
 #include "fg/modes/sim_rig.hpp"
 
 namespace fg::modes {
@@ -16,12 +17,12 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 struct Trial {
-  explicit Trial(uint64_t seed = 3) {
+  explicit Trial(uint64_t seed = 3, const std::string& object = "cube") {
     RigConfig rc;
-    rc.object = "cube";
+    rc.object = object;
     rc.seed = seed;
     rig = std::make_unique<SimRig>(rc);
-    ex = std::make_unique<ModelQExecutor>(rig->object_model(), GaitConfig{});
+    ex = std::make_unique<ModelQExecutor>(rig->object_model(), object == "cube" ? GaitConfig{} : gait_for(object));
   }
   Eigen::Quaterniond q() const { return to_eigen(rig->sim().object_state().pose.orientation); }
   Eigen::Vector3d p() const {
@@ -99,6 +100,30 @@ TEST(ModesSim, RollNinetyBySwingAndSmallRoll) {
   ASSERT_EQ(s.status, Status::kDone) << s.failure;
   EXPECT_NEAR(relative_twists(r2.q(), q0).x(), -15 * kDeg, 7.5 * kDeg);
   EXPECT_FALSE(r2.rig->sim().dropped());
+}
+
+TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {
+  // The sphere: hand-overs without a slip (grippy 3-4 contacts from its scene), both ways, then a small
+  // roll by 3-4's differential with 1-2 pinching.
+  Trial r(4, "sphere");
+  grasp(r);
+  const Eigen::Quaterniond q0 = r.q();
+  StepResult s = r.rig->act(*r.ex, {Mode::kRotZ, 90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_GE(r.ex->regrasps(), 1);
+  EXPECT_NEAR(relative_twists(r.q(), q0).z(), 90 * kDeg, 10 * kDeg);
+  s = r.rig->act(*r.ex, {Mode::kRotZ, -90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_GE(r.ex->regrasps(), 2);
+  EXPECT_NEAR(relative_twists(r.q(), q0).z(), 0.0, 10 * kDeg);
+  r.rig->idle(*r.ex, 1.0);
+  EXPECT_FALSE(r.rig->sim().dropped());
+  const Eigen::Quaterniond q1 = r.q();
+  s = r.rig->act(*r.ex, {Mode::kRotX, 15 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_NEAR(relative_twists(r.q(), q1).x(), 15 * kDeg, 7.5 * kDeg);
+  EXPECT_FALSE(r.rig->sim().dropped());
+  EXPECT_GT(r.rig->sim().object_hand_contacts(), 0);
 }
 
 TEST(ModesSim, TranslationsInYAndZ) {

@@ -50,6 +50,11 @@ static std::string fmt(const char* f, ...) {
   return buf;
 }
 
+double ModelQExecutor::finger_current() const {
+  if (job_ == Job::kRoll && cfg_.roll_by_fingers) return cfg_.finger_roll_current;
+  return job_ == Job::kYaw && cfg_.finger_light_current > 0.0 ? cfg_.finger_light_current : cfg_.finger_current;
+}
+
 void ModelQExecutor::trace(const std::string& what) const {
   if (trace_) trace_(fmt("%.3f ", 1e-6 * static_cast<double>(now_)) + what);
 }
@@ -169,7 +174,10 @@ void ModelQExecutor::start(Job job, int64_t utime, const PoseEstimate& pose, con
   }
   if (job == Job::kRoll) {
     const double a = std::abs(action_.magnitude);
-    max_cycles_ = std::max(1, static_cast<int>(std::ceil(a / cfg_.roll_max_step - 1e-9)));
+    max_cycles_ = cfg_.roll_by_fingers
+                      ? 3 + static_cast<int>(std::ceil(a / cfg_.finger_roll_min_stroke))
+                      : std::max(1, static_cast<int>(std::ceil(a / cfg_.roll_max_step - 1e-9)));
+    stalls_ = 0;
   }
 }
 
@@ -233,7 +241,13 @@ StepResult ModelQExecutor::step(int64_t utime, const PoseEstimate& pose, const M
     const bool done = ph.tick ? ph.tick() : true;
     if (!busy_) break;
     if (done && elapsed >= ph.min_s) {
-      if (trace_) trace(fmt("end %s after %.2f s", ph.name.c_str(), elapsed));
+      if (trace_) {
+        const Eigen::Vector3d c = have_pose() ? com() : Eigen::Vector3d::Zero();
+        const Eigen::Quaterniond q = have_pose() ? orientation() : Eigen::Quaterniond::Identity();
+        trace(fmt("end %s after %.2f s (est. com y %.1f z %.1f mm, yaw %.1f roll %.1f deg)", ph.name.c_str(), elapsed,
+                  1e3 * c.y(), 1e3 * c.z(), twist_angle(q, Eigen::Vector3d::UnitZ()) * 180 / M_PI,
+                  twist_angle(q, Eigen::Vector3d::UnitX()) * 180 / M_PI));
+      }
       phases_.pop_front();
       phase_entered_ = false;
       continue;
@@ -371,7 +385,7 @@ void ModelQExecutor::plan_close_fingers(double squeeze) {
   ph.enter = [this] {
     contact_[0] = contact_[1] = false;
     contact_time_ = -1;
-    set_fingers(cfg_.finger_max + 0.1, cfg_.finger_max + 0.1, cfg_.finger_current, cfg_.finger_approach_speed);
+    set_fingers(cfg_.finger_max + 0.1, cfg_.finger_max + 0.1, finger_current(), cfg_.finger_approach_speed);
   };
   ph.tick = [this, squeeze] {
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
@@ -506,7 +520,7 @@ void ModelQExecutor::plan_square_in_grip() {
     const double lim = cfg_.servo_rate * dt_;
     servo_d_ += std::clamp(cfg_.square_gain * e * dt_, -lim, lim);
     servo_d_ = std::clamp(servo_d_, -cfg_.square_max_difference, cfg_.square_max_difference);
-    set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
+    set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
     return false;
   };
   phases_.push_back(std::move(ph));
@@ -518,7 +532,7 @@ void ModelQExecutor::plan_open_fingers(double speed) {
   ph.name = speed < cfg_.finger_open_speed ? "3-4 release slowly" : "3-4 open";
   ph.max_s = 4.0;
   ph.enter = [this, speed] {
-    set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, speed);
+    set_fingers(cfg_.finger_open, cfg_.finger_open, finger_current(), speed);
   };
   ph.tick = [this] {
     const bool open = motors_.position[kF3] < cfg_.finger_open + 0.06 &&
@@ -545,11 +559,11 @@ void ModelQExecutor::plan_release_fingers(double pinch_current, double after_cur
     const bool free = motors_.current[kF3] < cfg_.finger_free_current && motors_.current[kF4] < cfg_.finger_free_current;
     if (*free_since < 0) {
       servo_s_ -= cfg_.finger_release_speed * dt_;
-      set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
+      set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
       if (free && servo_s_ < fingers_contact_mean_ - 0.02) {
         *free_since = now_;
         set_pair(cfg_.pair_close_goal, after_current, cfg_.pair_speed);
-        set_fingers(cfg_.finger_open, cfg_.finger_open, cfg_.finger_current, cfg_.finger_open_speed);
+        set_fingers(cfg_.finger_open, cfg_.finger_open, finger_current(), cfg_.finger_open_speed);
       }
       return false;
     }
@@ -625,7 +639,7 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
     servo_s_ = std::max(servo_s_, fingers_contact_mean_ - cfg_.servo_min_below_contact);
     servo_s_ = std::min(servo_s_, cfg_.finger_max);
     servo_d_ = std::clamp(servo_d_, -0.35, 0.35);
-    set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, cfg_.finger_current, cfg_.finger_open_speed);
+    set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
     // Convergence is judged on a longer mean than the control uses (the estimates are noisy).
     const Eigen::Vector3d cm = history_.mean_com(static_cast<std::size_t>(cfg_.servo_check_window));
     servo_err_ = Eigen::Vector2d(t.x() - cm.y(), t.y() - cm.z());
@@ -659,7 +673,9 @@ void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, doubl
 void ModelQExecutor::plan_settle() {
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
-  plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol, true, false);
+  if (cfg_.place_before_pinch) {
+    plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol, true, false);
+  }
   plan_close_pair(cfg_.pair_current);
   if (cfg_.settle_release_slow) {
     plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
@@ -685,7 +701,9 @@ void ModelQExecutor::plan_yaw_regrasp() {
   // The palm comes back to the object's yaw residual (1-2 pinch squarely); optionally to zero (1-2 then
   // pinch a few degrees off square, holding by friction; tried, it did not reduce the drift along x).
   plan_palm([this] { return cfg_.regrasp_palm_to_residual ? yaw_residual() : 0.0; }, "yaw: palm back");
-  plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol, true, false);
+  if (cfg_.place_before_pinch) {
+    plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol, true, false);
+  }
   plan_close_pair(cfg_.pair_current);
   if (cfg_.settle_release_slow) {
     plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
@@ -812,6 +830,104 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   phases_.push_back(std::move(lift));
 }
 
+bool ModelQExecutor::plan_next_finger_roll() {
+  // Roll by 3-4's differential with 1-2 pinching (their pads are nearly free in torsion): one stroke
+  // per cycle, 3-4 open and close again between strokes. For objects whose centre of mass lies on the
+  // pinch axle whatever their roll (a sphere), where a gravity swing has nothing to swing.
+  const double before = progress_;
+  checkpoint();
+  if (cycles_ > 0) {
+    stalls_ = std::abs(progress_ - before) < cfg_.finger_roll_stall ? stalls_ + 1 : 0;
+    if (stalls_ >= 2) {
+      if (trace_) trace(fmt("roll: two strokes without progress, stopping at %.1f deg", progress_ * 180 / M_PI));
+      return false;
+    }
+  }
+  const double rem = action_.magnitude - progress_;
+  if (cycles_ >= max_cycles_) return false;
+  if (cycles_ > 0 && std::abs(rem) < cfg_.finger_roll_tol) return false;
+  bool recentre = false;
+  double keep_z = 0.0;
+  if (have_pose()) {
+    // Each stroke walks the object a little sideways along the pads, against the push: past
+    // finger_roll_recentre 3-4 take it and put it back under the axle (keeping its height), 1-2 pinch
+    // again. Past the bounds below (a recentring that did not work) it is stopped safely, 1-2 pinching.
+    const Eigen::Vector3d c = com();
+    if (c.z() > axle_z_ + cfg_.finger_roll_max_rise || std::abs(c.y()) > cfg_.finger_roll_max_shift) {
+      fail(fmt("finger roll: the object has crept along the pads (y %.1f mm, %.1f mm above the axle); stopped, "
+               "1-2 pinching", 1e3 * c.y(), 1e3 * (c.z() - axle_z_)));
+      return false;
+    }
+    recentre = std::abs(c.y()) > cfg_.finger_roll_recentre;
+    keep_z = c.z();
+  }
+  if (trace_) trace(fmt("finger roll stroke %d/%d: progress %.1f deg, rest %.1f deg", cycles_ + 1, max_cycles_, progress_ * 180 / M_PI, rem * 180 / M_PI));
+  ++cycles_;
+  if (std::abs(palm()) > cfg_.palm_tol) {
+    // The pinch axle must lie along x: 3-4 hold while the palm turns back, 1-2 pinch again.
+    if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
+    if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
+    plan_palm([] { return 0.0; }, "roll: palm to zero");
+  }
+  if (recentre && plan_grasp_ != GraspState::kFingers) {
+    if (plan_grasp_ == GraspState::kPair) plan_close_fingers(cfg_.finger_roll_squeeze);
+    plan_open_pair();
+  }
+  if (recentre) {
+    plan_servo([keep_z] { return Eigen::Vector2d(0.0, keep_z); }, "roll: recentre", cfg_.servo_tol, false, false);
+  }
+  if (plan_grasp_ == GraspState::kFingers) plan_close_pair(cfg_.pair_current);
+  if (plan_grasp_ == GraspState::kPair) plan_close_fingers(cfg_.finger_roll_squeeze);
+  const double goal = rem;
+  auto q0 = std::make_shared<Eigen::Quaterniond>(Eigen::Quaterniond::Identity());
+  auto ok_since = std::make_shared<int64_t>(-1);
+  auto end_since = std::make_shared<int64_t>(-1);
+  Phase ph;
+  ph.name = "roll: 3-4 stroke";
+  ph.max_s = cfg_.finger_roll_stroke_s;
+  ph.enter = [this, q0, ok_since, end_since] {
+    *q0 = orientation();
+    *ok_since = -1;
+    *end_since = -1;
+    set_pair(cfg_.pair_close_goal, cfg_.finger_roll_pair_current, cfg_.pair_speed);
+    servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
+    servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
+  };
+  ph.tick = [this, goal, q0, ok_since, end_since] {
+    if (!have_pose()) return false;
+    const double done = twist_angle(orientation() * q0->inverse(), Eigen::Vector3d::UnitX());
+    const double e = goal - done;
+    if (std::abs(e) < cfg_.finger_roll_tol) {
+      if (*ok_since < 0) *ok_since = now_;
+      if (1e-6 * static_cast<double>(now_ - *ok_since) > 0.1) return true;
+    } else {
+      *ok_since = -1;
+    }
+    const double rate = std::clamp(cfg_.finger_roll_gain * e, -cfg_.finger_roll_rate, cfg_.finger_roll_rate);
+    servo_d_ = std::clamp(servo_d_ + rate * dt_, -cfg_.finger_roll_max_difference, cfg_.finger_roll_max_difference);
+
+    set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
+    if (std::abs(servo_d_) >= cfg_.finger_roll_max_difference - 1e-9) {
+      // End of the stroke: let the fingers get there, then start the next one.
+      if (*end_since < 0) *end_since = now_;
+      return 1e-6 * static_cast<double>(now_ - *end_since) > 0.2;
+    }
+    return false;
+  };
+  phases_.push_back(std::move(ph));
+  // Let go with the difference kept (opening the more curled finger first would drag the object back).
+  plan_release_fingers(cfg_.finger_roll_hold_current, cfg_.finger_roll_hold_current);
+  Phase mark;
+  mark.name = "roll: pinched";
+  mark.tick = [this] {
+    settled_ = true;  // nothing hangs off the axle: the state yaw runs from
+    return true;
+  };
+  phases_.push_back(std::move(mark));
+  plan_wait_rest("roll: rest", 0.1, 1.0);
+  return true;
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Job planning
 
@@ -906,6 +1022,7 @@ bool ModelQExecutor::plan_next() {
       return true;
     }
     case Job::kRoll: {
+      if (cfg_.roll_by_fingers) return plan_next_finger_roll();
       checkpoint();
       const double rem = action_.magnitude - progress_;
       if (cycles_ >= max_cycles_) return false;

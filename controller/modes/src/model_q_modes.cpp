@@ -18,6 +18,19 @@ GaitConfig gait_for(const std::string& name) {
   // 3-4 first lifts a cube into place; the sphere, duck and bunny are better pinched first by 1-2 at
   // their placement (3-4's slippery pads would squeeze them off their equator or cannot hold them).
   g.grasp_pair_first = name == "sphere" || name == "duck" || name == "bunny";
+  if (name == "sphere") {
+    // The sphere's scene gives the pads grippy contacts with it (a pad's friction depends on both
+    // materials; models/scene_sphere.xml): 3-4 hold it alone, and it needs no slip (no square to slip
+    // to), so the yaw hand-back happens where 3-4 took it, with no placement (a controlled slip down
+    // grippy pads ran away and dropped it). Light pinch and 3-4 takes: every take and pinch drags the
+    // sphere up the pads (1-2 mm per regrasp at these currents, 3-10 mm at the defaults). Its centre of
+    // mass is on any pinch axle, so it is rolled by 3-4's differential, not swung.
+    g.place_before_pinch = false;
+    g.pair_current = 0.35;
+    g.finger_light_current = 0.3;
+    g.finger_regrasp_squeeze = 0.03;
+    g.roll_by_fingers = true;
+  }
   return g;
 }
 

@@ -59,6 +59,17 @@ void SimRig::apply_variation() {
     const int g = mj_name2id(m, mjOBJ_GEOM, kPads[i]);
     if (g >= 0) m->geom_friction[3 * g] *= v.pad_friction_scale[i];
   }
+  // Explicit contact pairs (a scene's object-specific pad contacts) carry their own friction: the pad
+  // variations apply to them too.
+  for (int p = 0; p < m->npair; ++p) {
+    for (int i = 0; i < 4; ++i) {
+      const int g = mj_name2id(m, mjOBJ_GEOM, kPads[i]);
+      if (g < 0 || (m->pair_geom1[p] != g && m->pair_geom2[p] != g)) continue;
+      // (As with the pads' own friction, which has priority over the object's: the pad's scale.)
+      m->pair_friction[5 * p] *= v.pad_friction_scale[i];
+      m->pair_friction[5 * p + 1] *= v.pad_friction_scale[i];
+    }
+  }
   static const char* kTendons[3] = {"t_rotary", "t_f3", "t_f4"};
   for (const char* t : kTendons) {
     const int id = mj_name2id(m, mjOBJ_TENDON, t);

@@ -70,6 +70,7 @@ struct GaitConfig {
   double finger_squeeze = 0.08;          // goal beyond the contact position
   double finger_regrasp_squeeze = 0.20;  // firmer take for the yaw hand-over (the object slips square)
   double finger_current = 0.90;          // current cap while 3-4 hold and place the object
+  double finger_light_current = 0.0;     // current cap of 3-4 in yaw jobs (0 = finger_current)
   double finger_max = 1.4;               // no contact before this = nothing to grip
   double finger_open_speed = 2.5;
   double finger_release_speed = 0.45;    // rad/s of the tendon sum in the coordinated release
@@ -80,6 +81,11 @@ struct GaitConfig {
   double palm_speed = 2.0;
   double palm_tol = 0.006;
   bool regrasp_palm_to_residual = true;   // yaw regrasp: palm back to the object's yaw residual (else 0)
+  // Settle and yaw regrasp: 3-4 put the centre of mass under the axle at the settle height before 1-2
+  // (re-)pinch (lowering it by a controlled slip down their pads). Off for objects 3-4 grip firmly (a
+  // slip down grippy pads runs away) and that need no settling (a sphere: its centre of mass is on any
+  // pinch axle): 1-2 then pinch it where 3-4 hold it.
+  bool place_before_pinch = true;
   // 3-4 placement servo (integral law on the tendon sum s and half-difference d: g3 = s + d, g4 = s - d).
   double servo_gain_z = 60.0;            // rad of s per (m of z error * s)
   double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
@@ -117,6 +123,26 @@ struct GaitConfig {
   bool swing_lower = true;               // always swing from swing_radius (lowering by controlled slip
                                          // when needed); false: from the depth it already hangs at
   double swing_timeout_s = 2.5;
+  // Roll by 3-4's differential instead of the swing (objects whose centre of mass stays on the pinch
+  // axle, a sphere): 1-2 pinch, 3-4 close and stroke their half-difference toward the wanted roll (by
+  // feedback on the estimate), 3-4 open; repeated.
+  bool roll_by_fingers = false;
+  double finger_roll_squeeze = 0.15;         // rad of 3-4 goal beyond contact before a stroke
+  double finger_roll_recentre = 0.0025;      // m: |y| of the centre of mass that 3-4 first put back
+  double finger_roll_max_rise = 0.016;       // m: centre of mass above the axle estimate: strokes stop
+  double finger_roll_max_shift = 0.006;      // m: |y| of the centre of mass where strokes stop
+  double finger_roll_current = 0.3;          // A: 3-4 current cap in a finger roll
+  double finger_roll_gain = 3.0;             // rad/s of half-difference per rad of roll error
+  double finger_roll_rate = 0.4;             // rad/s cap
+  double finger_roll_max_difference = 0.15;  // rad of half-difference: the end of a stroke
+  double finger_roll_stroke_s = 3.0;
+  double finger_roll_tol = 0.02;             // rad
+  double finger_roll_min_stroke = 0.05;      // rad: cycles allowed = 3 + |roll| / this
+  double finger_roll_stall = 0.01;           // rad: a stroke with less progress made none
+  double finger_roll_pair_current = 0.78;    // A: 1-2 pinch while 3-4 stroke (it must hold the object in
+                                             // y; a 0.25 A pinch let the push shove it out sideways)
+  double finger_roll_hold_current = 0.78;    // A: 1-2 pinch while 3-4 let go (its torsional friction keeps
+                                             // the roll: with none, the release dragged it all back)
   // Rest detection from the pose estimates.
   double rest_angular_speed = 0.30;      // rad/s
   double rest_linear_speed = 0.010;      // m/s
@@ -208,6 +234,8 @@ class ModelQExecutor : public ModeExecutor {
   void plan_yaw_regrasp();
   void plan_roll_cycle(double cycle_target);
   void plan_palm_rezero();
+  bool plan_next_finger_roll();
+  double finger_current() const;  // 3-4's current cap for the running job
 
   // Measurements from the pose history.
   Eigen::Vector3d com() const;                 // windowed mean, hand frame
@@ -247,6 +275,7 @@ class ModelQExecutor : public ModeExecutor {
   Eigen::Vector3d start_com_ = Eigen::Vector3d::Zero();
   int cycles_ = 0;
   int max_cycles_ = 0;
+  int stalls_ = 0;
   double yaw_rem_open_loop_ = 0.0;  // yaw left to do after a palm stroke planned open loop
 
   std::deque<Phase> phases_;
