@@ -229,6 +229,14 @@ if [ -x "$bin/score_run" ] && [ -f "$out/run.lcmlog" ]; then
     --object "$object" --start "$start" "${goal_flags[@]}" >"$out/score_run.log" 2>&1 || true
   tail -n 1 "$out/score_run.log" | sed 's/^/[launch] /'
 fi
+if [ -x "$bin/render_run" ] && [ -f "$out/run.lcmlog" ]; then
+  # Pictures of the hand in motion from the log (MuJoCo's renderer, offscreen); never fails the run.
+  if "$bin/render_run" --log "$out/run.lcmlog" --out "$out/render" --every-s 2 >"$out/render_run.log" 2>&1; then
+    echo "[launch] the hand in motion: $out/render/hand_sheet.png ($(tail -n 1 "$out/render_run.log" | cut -d' ' -f1))" | sed "s|$root/||g"
+  else
+    echo "[launch] could not render the hand ($out/render_run.log); the results above stand" | sed "s|$root/||g"
+  fi
+fi
 if [ -f "$out/summary.json" ]; then
   echo "[launch] summary ($out/summary.json):"
   cat "$out/summary.json"

@@ -63,13 +63,19 @@ add_custom_target(fg_assets ALL DEPENDS ${FG_ASSETS_STAMP})
 
 # --- offscreen rendering ---------------------------------------------------------------------------------
 find_package(OpenGL REQUIRED COMPONENTS EGL)
-add_library(fg_sim_render render/src/offscreen_renderer.cpp)
+add_library(fg_sim_render render/src/offscreen_renderer.cpp render/src/truth_replay.cpp render/src/contact_sheet.cpp)
 target_include_directories(fg_sim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)
-target_link_libraries(fg_sim_render PUBLIC mujoco::mujoco PRIVATE OpenGL::EGL)
+target_link_libraries(fg_sim_render PUBLIC mujoco::mujoco fg_sim fg::lcmtypes opencv_core PRIVATE OpenGL::EGL opencv_imgproc)
 
 add_executable(sim_render apps/sim_render_main.cpp)
 target_link_libraries(sim_render PRIVATE fg_sim fg_sim_render CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 add_dependencies(sim_render fg_assets)
+
+# Pictures of the hand in motion from a run's LCM log (launch.sh runs it after scoring).
+add_executable(render_run apps/render_run_main.cpp)
+target_link_libraries(render_run PRIVATE fg_sim_render fg::common fg::lcm CLI11::CLI11 opencv_core opencv_imgproc
+                      opencv_imgcodecs)
+add_dependencies(render_run fg_assets)
 
 # --- the process ----------------------------------------------------------------------------------------
 add_library(fg_sim_node src/driver_node.cpp src/driver_loops.cpp)

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fg/sim/contact_sheet.hpp"
 #include "fg/sim/grasp.hpp"
 #include "fg/sim/hand_sim.hpp"
 #include "fg/sim/offscreen_renderer.hpp"
@@ -71,24 +72,8 @@ int do_main(int argc, char** argv) {
       sim.step(1);
     }
     // Contact sheet: up to 12 frames evenly spread, 4 per row, half size.
-    const int n = static_cast<int>(frames.size());
-    const int picks = std::min(12, n);
-    std::vector<cv::Mat> rows, row;
-    for (int k = 0; k < picks; ++k) {
-      cv::Mat small;
-      cv::resize(frames[static_cast<size_t>(k * (n - 1) / std::max(1, picks - 1))], small, {}, 0.5, 0.5);
-      row.push_back(small);
-      if (row.size() == 4 || k == picks - 1) {
-        while (row.size() < 4) row.push_back(cv::Mat::zeros(small.size(), small.type()));
-        cv::Mat r;
-        cv::hconcat(row, r);
-        rows.push_back(r);
-        row.clear();
-      }
-    }
-    cv::Mat sheet;
-    cv::vconcat(rows, sheet);
-    cv::imwrite((fs::path(out_dir) / "sheet.png").string(), sheet);
+    const cv::Mat sheet = fg::sim::contact_sheet(frames);
+    if (!sheet.empty()) cv::imwrite((fs::path(out_dir) / "sheet.png").string(), sheet);
     const auto o = sim.object_state();
     std::printf("frames=%d out=%s object_z_mm=%.1f dropped=%d\n", index, out_dir.c_str(), o.pose.position[2] * 1e3,
                 o.dropped ? 1 : 0);

@@ -16,6 +16,7 @@ fg_sim_test(test_sim_scenes fg_sim)
 fg_sim_test(test_sim_hold fg_sim)
 fg_sim_test(test_sim_driver_node fg_sim_node)
 fg_sim_test(test_sim_render fg_sim fg_sim_render)
+fg_sim_test(test_sim_replay fg_sim_node fg_sim_render)
 if(TARGET fg_sim_servo_link)
   # The motors as virtual XM430s on a pty (--servo-bus pty), driven in-process by hw_driver's core.
   fg_sim_test(test_sim_servo_link fg_sim_servo_link)
@@ -43,3 +44,8 @@ set_tests_properties(sim_driver.process.lockstep_run PROPERTIES LABELS sim_drive
 add_test(NAME sim_driver.sim_bench.cube COMMAND sim_bench --object cube --seconds 2)
 set_tests_properties(sim_driver.sim_bench.cube PROPERTIES LABELS sim_driver TIMEOUT 60
                      PASS_REGULAR_EXPRESSION "rtf=[0-9.]+")
+
+# render_run refuses a log it cannot read (exit 3, not a crash and not an empty success).
+add_test(NAME sim_driver.render_run.missing_log
+         COMMAND render_run --log ${CMAKE_CURRENT_BINARY_DIR}/no_such_run.lcmlog --out ${CMAKE_CURRENT_BINARY_DIR}/render_none)
+set_tests_properties(sim_driver.render_run.missing_log PROPERTIES LABELS sim_driver WILL_FAIL TRUE)
