@@ -60,9 +60,10 @@ struct ControlConfig {
   double sigma_t_mm = 2.0;          // translation step sigma_T, mm
   bool center_from_grasp = true;    // T_center = the object's position after the initial grasp
   double center_x = 0.0, center_y = 0.0, center_z = -0.1;  // T_center if not from the grasp, m
-  // No pose captured within this long has arrived: the tracker is silent, stop. 80 ms tolerates three
-  // missed frames and, with a tick every 16.7 ms, stops within 97 ms of the tracker's death.
-  double pose_stale_ms = 80.0;
+  // No pose captured within this long has arrived: the tracker is silent, stop. 70 ms rides out three
+  // missed frames (at 60 Hz the fourth is captured 66.7 ms after the last one) and, with a tick every
+  // 16.7 ms, stops within 87 ms of the tracker's death (measured: 67-84 ms, tests/e2e/kill_tracker.sh).
+  double pose_stale_ms = 70.0;
   double status_stale_ms = 100.0;   // a motor status older than this stops the controller
   double plan_timeout_ms = 500.0;   // no plan reply within this stops the controller
   double settle_ms = 100.0;         // after an action, wait for a pose captured this much later
