@@ -119,6 +119,12 @@ void HandSim::resolve_ids() {
   pedestal_mocap_ = ped >= 0 ? m_->body_mocapid[ped] : -1;
 }
 
+void HandSim::modify_model(const std::function<void(mjModel*)>& edit) {
+  if (!edit) throw SimError("modify_model: no edit given");
+  if (steps_ != 0) throw SimError("modify_model: the model can only be edited before the first step");
+  edit(m_);
+}
+
 void HandSim::reset() {
   mj_resetData(m_, d_);
   mj_forward(m_, d_);

@@ -70,6 +70,20 @@ TEST_P(Scene, ExposesHandGeometryForTheRenderer) {
 
 INSTANTIATE_TEST_SUITE_P(AllObjects, Scene, ::testing::Values("cube", "sphere", "truck", "duck", "bunny"));
 
+// Model parameters (a heavier object here) can be varied before the first step, never after.
+TEST(SceneVariation, ModelEditsApplyBeforeTheFirstStepOnly) {
+  HandSim sim(config_for("cube"));
+  const int body = mj_name2id(sim.model(), mjOBJ_BODY, "object");
+  ASSERT_GE(body, 0);
+  const double mass = sim.model()->body_mass[body];
+  sim.modify_model([body](mjModel* m) { m->body_mass[body] *= 1.5; });
+  EXPECT_DOUBLE_EQ(sim.model()->body_mass[body], 1.5 * mass);
+  EXPECT_THROW(sim.modify_model({}), SimError);
+  sim.step(1);
+  EXPECT_THROW(sim.modify_model([](mjModel* m) { m->opt.timestep *= 2; }), SimError);
+  EXPECT_DOUBLE_EQ(sim.model()->body_mass[body], 1.5 * mass);
+}
+
 TEST(SceneErrors, MissingFileAndUnknownObjectAreClearErrors) {
   SimConfig c = config_for("cube");
   c.object = "teapot";

@@ -42,39 +42,39 @@ SimRig::SimRig(const RigConfig& config) : config_(config), rng_(config.seed) {
 
 void SimRig::apply_variation() {
   // The variations are model parameters (what a different build of the hand or a different object
-  // would have), set once before the run. HandSim exposes its model read-only; MuJoCo's model fields
-  // are meant to be edited between loading and stepping.
-  mjModel* m = const_cast<mjModel*>(sim_->model());
-  const Variation& v = config_.variation;
-  const int body = mj_name2id(m, mjOBJ_BODY, "object");
-  if (body >= 0) {
-    m->body_mass[body] *= v.mass_scale;
-    for (int i = 0; i < 3; ++i) m->body_inertia[3 * body + i] *= v.mass_scale;
-    for (int g = 0; g < m->ngeom; ++g) {
-      if (m->geom_bodyid[g] == body) m->geom_friction[3 * g] *= v.object_friction_scale;
+  // would have), set once before the first step.
+  sim_->modify_model([this](mjModel* m) {
+    const Variation& v = config_.variation;
+    const int body = mj_name2id(m, mjOBJ_BODY, "object");
+    if (body >= 0) {
+      m->body_mass[body] *= v.mass_scale;
+      for (int i = 0; i < 3; ++i) m->body_inertia[3 * body + i] *= v.mass_scale;
+      for (int g = 0; g < m->ngeom; ++g) {
+        if (m->geom_bodyid[g] == body) m->geom_friction[3 * g] *= v.object_friction_scale;
+      }
     }
-  }
-  static const char* kPads[4] = {"f1_pad", "f2_pad", "f3_pad", "f4_pad"};
-  for (int i = 0; i < 4; ++i) {
-    const int g = mj_name2id(m, mjOBJ_GEOM, kPads[i]);
-    if (g >= 0) m->geom_friction[3 * g] *= v.pad_friction_scale[i];
-  }
-  // Explicit contact pairs (a scene's object-specific pad contacts) carry their own friction: the pad
-  // variations apply to them too.
-  for (int p = 0; p < m->npair; ++p) {
+    static const char* kPads[4] = {"f1_pad", "f2_pad", "f3_pad", "f4_pad"};
     for (int i = 0; i < 4; ++i) {
       const int g = mj_name2id(m, mjOBJ_GEOM, kPads[i]);
-      if (g < 0 || (m->pair_geom1[p] != g && m->pair_geom2[p] != g)) continue;
-      // (As with the pads' own friction, which has priority over the object's: the pad's scale.)
-      m->pair_friction[5 * p] *= v.pad_friction_scale[i];
-      m->pair_friction[5 * p + 1] *= v.pad_friction_scale[i];
+      if (g >= 0) m->geom_friction[3 * g] *= v.pad_friction_scale[i];
     }
-  }
-  static const char* kTendons[3] = {"t_rotary", "t_f3", "t_f4"};
-  for (const char* t : kTendons) {
-    const int id = mj_name2id(m, mjOBJ_TENDON, t);
-    if (id >= 0) m->tendon_frictionloss[id] = v.tendon_frictionloss;
-  }
+    // Explicit contact pairs (a scene's object-specific pad contacts) carry their own friction: the pad
+    // variations apply to them too.
+    for (int p = 0; p < m->npair; ++p) {
+      for (int i = 0; i < 4; ++i) {
+        const int g = mj_name2id(m, mjOBJ_GEOM, kPads[i]);
+        if (g < 0 || (m->pair_geom1[p] != g && m->pair_geom2[p] != g)) continue;
+        // (As with the pads' own friction, which has priority over the object's: the pad's scale.)
+        m->pair_friction[5 * p] *= v.pad_friction_scale[i];
+        m->pair_friction[5 * p + 1] *= v.pad_friction_scale[i];
+      }
+    }
+    static const char* kTendons[3] = {"t_rotary", "t_f3", "t_f4"};
+    for (const char* t : kTendons) {
+      const int id = mj_name2id(m, mjOBJ_TENDON, t);
+      if (id >= 0) m->tendon_frictionloss[id] = v.tendon_frictionloss;
+    }
+  });
 }
 
 ObjectModel SimRig::object_model() const {

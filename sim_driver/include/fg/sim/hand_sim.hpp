@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -140,6 +141,11 @@ class HandSim {
 
   const mjModel_* model() const { return m_; }
   const mjData_* data() const { return d_; }
+  // Edits model parameters that MuJoCo reads directly while stepping (masses and inertias, friction,
+  // tendon friction: what a different build of the hand or a different object would have), before the
+  // first step; derived constants (mj_setConst) are not recomputed. Throws SimError once stepping began,
+  // and if `edit` is empty.
+  void modify_model(const std::function<void(mjModel_*)>& edit);
 
  private:
   void resolve_ids();
