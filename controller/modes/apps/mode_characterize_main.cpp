@@ -36,12 +36,12 @@ void print_table(const std::vector<fg::modes::ModeSummary>& rows, const char* ti
 int do_main(int argc, char** argv) {
   CLI::App app{"Characterize the Model Q's safe modes in simulation (figures from simulator truth)"};
   fg::modes::CharacterizeOptions o;
-  std::string out = "mode_characterize_out";
+  std::string out;  // default: runs/mode_characterize-<object>-s<seed> (runs/ is where every run's output goes)
   std::string suite = "characterize";
   bool no_noise = false, verbose = false;
   app.add_option("--object", o.object, "object: cube, sphere, truck, duck, bunny")->required();
   app.add_option("--seed", o.seed, "seed of the pose-estimate noise and the randomised runs")->required();
-  app.add_option("--out", out, "output folder for steps.csv, fig7.csv, steps.png, fig7.png");
+  app.add_option("--out", out, "output folder for steps.csv, fig7.csv, steps.png, fig7.png (default runs/mode_characterize-OBJECT-sSEED)");
   app.add_option("--suite", suite,
                  "characterize (per-mode steps + Fig. 7), steps, fig7, or acceptance (adds the mixed sequence "
                  "and the randomised runs)")
@@ -51,6 +51,7 @@ int do_main(int argc, char** argv) {
   app.add_flag("--no-noise", no_noise, "pose estimate = truth with latency only (no noise)");
   app.add_flag("-v,--verbose", verbose, "print every step and the executor's decisions");
   CLI11_PARSE(app, argc, argv);
+  if (out.empty()) out = "runs/mode_characterize-" + o.object + "-s" + std::to_string(o.seed);
   if (!fg::sim::is_object_name(o.object)) {
     std::fprintf(stderr, "mode_characterize: unknown object '%s'\n", o.object.c_str());
     return 2;
