@@ -126,6 +126,27 @@ TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {
   EXPECT_GT(r.rig->sim().object_hand_contacts(), 0);
 }
 
+// The truck under the stack's own pose latency (the tracker publishes 35 ms after capture: 3 frames):
+// grasped and held, then a palm-stroke yaw. (Placing it by a controlled slip before the pinch ran away at
+// this latency and dropped it before the first action.)
+TEST(ModesSim, TruckIsGraspedAtTheTrackersLatencyAndYaws) {
+  RigConfig rc;
+  rc.object = "truck";
+  rc.seed = 2;
+  rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
+  SimRig rig(rc);
+  ModelQExecutor ex(rig.object_model(), gait_for("truck"));
+  const StepResult g = rig.grasp(ex);
+  ASSERT_EQ(g.status, Status::kDone) << g.failure;
+  rig.idle(ex, 1.0);
+  ASSERT_FALSE(rig.sim().dropped());
+  const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+  const StepResult s = rig.act(ex, {Mode::kRotZ, 25 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_NEAR(relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0).z(), 25 * kDeg, 5 * kDeg);
+  EXPECT_FALSE(rig.sim().dropped());
+}
+
 TEST(ModesSim, TranslationsInYAndZ) {
   Trial r(9);
   grasp(r);

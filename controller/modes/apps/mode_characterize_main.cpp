@@ -48,9 +48,15 @@ int do_main(int argc, char** argv) {
       ->check(CLI::IsMember({"characterize", "steps", "fig7", "acceptance"}));
   app.add_option("--runs", o.randomised_runs, "randomised runs in the acceptance suite")->check(CLI::Range(0, 200));
   app.add_option("--models-dir", o.models_dir, "models directory (default: the build tree's)");
+  o.min_latency_frames = o.max_latency_frames = 3;
+  app.add_option("--latency-frames", o.min_latency_frames,
+                 "pose-estimate latency in 60 Hz frames (default 3: the stack's tracker, 35 ms after capture; "
+                 "0: 1-2 frames at random, the unit tests' rig)")
+      ->check(CLI::Range(0, 30));
   app.add_flag("--no-noise", no_noise, "pose estimate = truth with latency only (no noise)");
   app.add_flag("-v,--verbose", verbose, "print every step and the executor's decisions");
   CLI11_PARSE(app, argc, argv);
+  o.max_latency_frames = o.min_latency_frames;
   if (out.empty()) out = "runs/mode_characterize-" + o.object + "-s" + std::to_string(o.seed);
   if (!fg::sim::is_object_name(o.object)) {
     std::fprintf(stderr, "mode_characterize: unknown object '%s'\n", o.object.c_str());
@@ -75,6 +81,7 @@ int do_main(int argc, char** argv) {
     rc.object = o.object;
     rc.models_dir = o.models_dir;
     rc.noise_enabled = o.noise;
+    if (o.min_latency_frames > 0) rc.noise.min_latency_frames = rc.noise.max_latency_frames = o.min_latency_frames;
     r.pose_source = fg::modes::SimRig(rc).pose_source();
     std::printf("object=%s seed=%llu suite=%s pose_source: %s\n", o.object.c_str(),
                 static_cast<unsigned long long>(o.seed), suite.c_str(), r.pose_source.c_str());

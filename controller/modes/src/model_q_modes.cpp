@@ -31,6 +31,9 @@ GaitConfig gait_for(const std::string& name) {
     g.finger_regrasp_squeeze = 0.03;
     g.roll_by_fingers = true;
   }
+  // The truck's placement by a controlled slip down 3-4's pads runs away at the tracker's latency (three
+  // frames) and drops it before the first action; pinched where 3-4 hold it, it is grasped.
+  if (name == "truck") g.place_before_pinch = false;
   return g;
 }
 

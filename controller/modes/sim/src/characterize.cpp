@@ -43,6 +43,10 @@ class Session {
     rc.scene_file = o.scene_file;
     rc.seed = seed;
     rc.noise_enabled = o.noise;
+    if (o.min_latency_frames > 0) {
+      rc.noise.min_latency_frames = o.min_latency_frames;
+      rc.noise.max_latency_frames = std::max(o.min_latency_frames, o.max_latency_frames);
+    }
     rc.variation = v;
     rig_ = std::make_unique<SimRig>(rc);
     om_ = rig_->object_model();

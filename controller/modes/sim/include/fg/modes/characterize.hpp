@@ -72,6 +72,10 @@ struct CharacterizeOptions {
   std::string scene_file;
   std::function<void(const std::string&)> log;  // progress lines (may be empty)
   bool trace = false;                           // executor decision trace through log
+  // Pose-estimate latency in control frames (1/60 s), drawn per frame in [min, max]; 0 = the rig's default
+  // (1-2). The stack's tracker publishes 35 ms after capture: its estimates reach the controller 3 frames
+  // late, which mode_characterize uses by default.
+  int min_latency_frames = 0, max_latency_frames = 0;
 };
 
 struct CharacterizeResult {
