@@ -928,6 +928,24 @@ bool ModelQExecutor::plan_next_finger_roll() {
   return true;
 }
 
+bool ModelQExecutor::plan_roll_correction(double rem) {
+  if (!cfg_.roll_correct || object_.yaw_period <= 0.0 || !have_pose() || std::abs(rem) < cfg_.roll_correct_tol) {
+    return false;
+  }
+  // Where the roll should have ended, relative to the nearest square of the present pose.
+  const double p = object_.yaw_period;
+  const double now_res = roll_residual();
+  double target = now_res + rem;
+  target -= p * std::round(target / p);
+  if (std::abs(target) > cfg_.roll_correct_band) return false;
+  if (trace_) {
+    trace(fmt("roll: landed %.1f deg off the target (%.1f deg from a square): squared by a settle", rem * 180 / M_PI,
+              target * 180 / M_PI));
+  }
+  plan_settle();
+  return true;
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Job planning
 
@@ -1025,8 +1043,13 @@ bool ModelQExecutor::plan_next() {
       if (cfg_.roll_by_fingers) return plan_next_finger_roll();
       checkpoint();
       const double rem = action_.magnitude - progress_;
-      if (cycles_ >= max_cycles_) return false;
-      if (cycles_ > 0 && std::abs(rem) < 0.035) return false;
+      if (cycles_ >= max_cycles_ || (cycles_ > 0 && std::abs(rem) < 0.035)) {
+        if (stage_ == 0 && cycles_ > 0 && plan_roll_correction(rem)) {
+          stage_ = 1;
+          return true;
+        }
+        return false;
+      }
       const double target = rem / static_cast<double>(max_cycles_ - cycles_);
       if (trace_) trace(fmt("roll cycle %d/%d: progress %.1f deg, swing target %.1f deg", cycles_ + 1, max_cycles_, progress_ * 180 / M_PI, target * 180 / M_PI));
       ++cycles_;

@@ -123,6 +123,13 @@ struct GaitConfig {
   bool swing_lower = true;               // always swing from swing_radius (lowering by controlled slip
                                          // when needed); false: from the depth it already hangs at
   double swing_timeout_s = 2.5;
+  // Final correction of a roll whose target is a square (objects with square faces): a landing more
+  // than roll_correct_tol off the target, with the target within roll_correct_band of a square, is
+  // squared by a settle (3-4 take, which squares the tilt, 1-2 re-pinch under the centre of mass). The
+  // swing's landing scatters by several degrees at the tracker's latency; the squaring is feedback.
+  bool roll_correct = true;
+  double roll_correct_tol = 0.05;        // rad (2.9 deg)
+  double roll_correct_band = 0.09;       // rad (5.2 deg)
   // Roll by 3-4's differential instead of the swing (objects whose centre of mass stays on the pinch
   // axle, a sphere): 1-2 pinch, 3-4 close and stroke their half-difference toward the wanted roll (by
   // feedback on the estimate), 3-4 open; repeated.
@@ -235,6 +242,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_roll_cycle(double cycle_target);
   void plan_palm_rezero();
   bool plan_next_finger_roll();
+  bool plan_roll_correction(double rem);
   double finger_current() const;  // 3-4's current cap for the running job
 
   // Measurements from the pose history.
