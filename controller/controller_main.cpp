@@ -76,6 +76,8 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("task_timeout_s", &c.task_timeout_s, "task time limit, s (stack time)");
   b.add("startup_timeout_s", &c.startup_timeout_s, "time to get a first pose and status, s");
   b.add("max_actions", &c.max_actions, "action limit");
+  b.add("no_progress_actions", &c.no_progress_actions, "stop after this many rotations without progress (0 = never)");
+  b.add("progress_deg", &c.progress_deg, "what counts as progress toward the goal, deg");
 }
 
 // Poses are usable once their publish time has passed in stack time (the tracker's latency).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "fg/common/geometry.hpp"
@@ -53,6 +54,7 @@ const char* stop_reason_name(int8_t reason) {
     case CS::STOP_TIMEOUT: return "timeout";
     case CS::STOP_PLANNER_ERROR: return "planner_error";
     case CS::STOP_MODE_FAILED: return "mode_failed";
+    case CS::STOP_NO_PROGRESS: return "no_progress";
     default: return "?";
   }
 }
@@ -70,6 +72,8 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     throw std::invalid_argument("ObjectControl: degenerate_theta_deg must be in [0, 30]");
   if (cfg_.min_action_deg < 0 || cfg_.min_action_deg > cfg_.tau_r_deg)
     throw std::invalid_argument("ObjectControl: min_action_deg must be in [0, tau_r_deg]");
+  if (cfg_.no_progress_actions < 0 || !(cfg_.progress_deg >= 0) || cfg_.progress_deg > 45)
+    throw std::invalid_argument("ObjectControl: no_progress_actions must be >= 0 and progress_deg in [0, 45]");
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
   sigma_rx_ = std::clamp(cfg_.sigma_rx_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
   sigma_t_ = cfg_.sigma_t_mm * 1e-3;
@@ -191,6 +195,8 @@ bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
 void ObjectControl::begin_goal(TickOutput* out) {
   phase_ = CS::PHASE_ORIENT;
   step_ = Step::kNeedPlan;
+  best_err_rad_ = std::numeric_limits<double>::infinity();
+  actions_without_progress_ = 0;
   out->events.push_back("goal " + std::to_string(goal_index_ + 1) + "/" + std::to_string(goals_.size()) + ": " +
                         goals_[goal_index_].label);
 }
@@ -313,6 +319,19 @@ void ObjectControl::on_action_done(const Estimate& before, const Estimate& after
     s = std::clamp(s + cfg_.lambda * (commanded - delta), cfg_.sigma_min_deg * kDeg, cfg_.sigma_max_deg * kDeg);
     out->events.push_back(fmt("  measured %.1f deg for %.1f deg; sigma_R now %.1f deg", delta / kDeg, commanded / kDeg,
                               s / kDeg));
+    const double err = distance(goals_[goal_index_].orientation, after.r);
+    if (err < best_err_rad_ - cfg_.progress_deg * kDeg) {
+      best_err_rad_ = err;
+      actions_without_progress_ = 0;
+    } else if (cfg_.no_progress_actions > 0 && ++actions_without_progress_ >= cfg_.no_progress_actions) {
+      active_mode_ = PT::MODE_NONE;
+      stop(CS::STOP_NO_PROGRESS,
+           fmt("no progress toward the goal in %.0f rotations (best %.1f deg, now %.1f deg): outside what the "
+               "hand's modes reach?",
+               static_cast<double>(actions_without_progress_), best_err_rad_ / kDeg, err / kDeg),
+           out);
+      return;
+    }
   } else {
     out->events.push_back(fmt("  moved %.1f mm", (after.t - before.t).norm() * 1e3));
   }

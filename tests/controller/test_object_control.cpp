@@ -237,6 +237,21 @@ TEST(ObjectControl, StopsOnAStalePoseWithinOneHundredMilliseconds) {
   EXPECT_EQ(a, b);
 }
 
+// A goal the modes cannot reach (here every action comes undone): the controller stops and says so instead
+// of looping until the task time limit.
+TEST(ObjectControl, StopsWhenRotationsMakeNoProgress) {
+  Harness h({controller::parse_orientation_goal("B")}, controller::ControlConfig{}, 0.0);
+  h.run(20000);
+  EXPECT_EQ(h.dut->phase(), CS::PHASE_STOPPED) << h.log();
+  EXPECT_EQ(h.dut->stop_reason(), CS::STOP_NO_PROGRESS) << h.log();
+  EXPECT_LE(h.dut->last_status().n_actions, 12) << h.log();
+  EXPECT_NE(h.log().find("no progress toward the goal in 10 rotations"), std::string::npos) << h.log();
+  // The default goal still goes through.
+  Harness ok({controller::parse_orientation_goal("B")});
+  ASSERT_TRUE(ok.run(20000));
+  EXPECT_EQ(ok.dut->phase(), CS::PHASE_DONE) << ok.log();
+}
+
 TEST(ObjectControl, RidesOutThreeMissedFrames) {
   Harness h({controller::parse_orientation_goal("B")});
   for (int i = 0; i < 120; ++i) h.tick();

@@ -71,6 +71,12 @@ struct ControlConfig {
   double task_timeout_s = 900.0;    // stack time limit for the whole task, s
   double startup_timeout_s = 20.0;  // time to get a first pose and motor status, s
   int max_actions = 5000;
+  // Rotation actions in a row that bring the orientation no closer to the goal (by progress_deg) before
+  // the controller gives up on it: a goal outside what the hand's modes reach (the cube is only held
+  // near a square tilt, so a 40 deg tilt comes undone at the next regrasp) would otherwise loop until
+  // the task time limit. 0 = never.
+  int no_progress_actions = 10;
+  double progress_deg = 1.0;
 };
 
 // Inputs of one tick. Each sample carries the stack time it was published at.
@@ -143,6 +149,8 @@ class ObjectControl {
   Step step_ = Step::kNeedPlan;
   size_t goal_index_ = 0;
   int goals_reached_ = 0;
+  double best_err_rad_ = 0.0;       // smallest rotation error to the current goal after an action
+  int actions_without_progress_ = 0;
   int64_t start_utime_ = -1;
   int64_t request_id_ = 0;
   int64_t request_utime_ = 0;
