@@ -590,7 +590,8 @@ void ModelQExecutor::plan_palm(std::function<double()> target, const std::string
 }
 
 void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol,
-                                bool must_reach, bool long_timeout) {
+                                bool must_reach, bool long_timeout, double gain_y) {
+  if (gain_y <= 0.0) gain_y = cfg_.servo_gain_y;
   Phase ph;
   ph.name = name;
   // Placing where 1-2 will pinch must succeed (a centre of mass pinched above the axle would flip):
@@ -602,7 +603,7 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
     servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
   };
-  ph.tick = [this, target, tol, must_reach] {
+  ph.tick = [this, target, tol, must_reach, gain_y] {
     if (!have_pose()) return false;
     const Eigen::Vector2d t = target();
     if (must_reach && 1e-6 * static_cast<double>(now_ - phase_start_) >= cfg_.servo_lower_timeout_s) {
@@ -635,7 +636,7 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
       }
     }
     servo_s_ += ds;
-    servo_d_ += std::clamp(-cfg_.servo_gain_y * ey * dt_, -lim, lim);
+    servo_d_ += std::clamp(-gain_y * ey * dt_, -lim, lim);
     servo_s_ = std::max(servo_s_, fingers_contact_mean_ - cfg_.servo_min_below_contact);
     servo_s_ = std::min(servo_s_, cfg_.finger_max);
     servo_d_ = std::clamp(servo_d_, -0.35, 0.35);
@@ -766,7 +767,7 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     swing_rho_ = rho;
     return Eigen::Vector2d(-rho * std::sin(aa), axle_light_z_ - rho * std::cos(aa) - pinch_drag_[1]);
   };
-  plan_servo(aim, "roll: place off the axle", cfg_.servo_tol, false, false);
+  plan_servo(aim, "roll: place off the axle", cfg_.servo_tol, false, false, cfg_.roll_servo_gain_y);
   plan_close_pair(cfg_.pair_swing_current);
   Phase mark;
   mark.name = "roll: swing start";

@@ -89,6 +89,9 @@ struct GaitConfig {
   // 3-4 placement servo (integral law on the tendon sum s and half-difference d: g3 = s + d, g4 = s - d).
   double servo_gain_z = 60.0;            // rad of s per (m of z error * s)
   double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
+  double roll_servo_gain_y = 65.0;       // the same while placing off the axle for a swing (there 3-4's
+                                         // difference also tilts the cube, which moves the aim: at 110
+                                         // the y loop rang at 2-3 Hz, +-1 mm, at the 3-frame latency)
   double servo_rate = 0.8;               // rad/s cap on s and d rates
   double servo_down_rate = 0.04;         // rad/s cap on a falling s (slip-controlled lowering)
   double slip_velocity_span_s = 0.20;    // window of the centre-of-mass velocity estimate
@@ -236,7 +239,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_release_fingers(double pinch_current, double after_current);
   void plan_palm(std::function<double()> target, const std::string& name);
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol, bool must_reach,
-                  bool long_timeout);
+                  bool long_timeout, double gain_y = 0.0);  // gain_y 0: servo_gain_y
   void plan_wait_rest(const std::string& name, double min_s, double max_s);
   void plan_yaw_regrasp();
   void plan_roll_cycle(double cycle_target);
