@@ -1,5 +1,6 @@
 // Configuration: defaults in the struct, a JSON file overrides them, flags override the file.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -33,8 +34,12 @@ struct Fixture {
   }
 };
 
+// A file of its own per test and process: ctest runs tests in parallel, and two suites may run at once.
 std::string write_file(const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/fg_config_test.json";
+  static int n = 0;
+  const std::string path = ::testing::TempDir() + "/fg_config_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                           std::to_string(::getpid()) + "_" + std::to_string(n++) + ".json";
   std::ofstream(path) << text;
   return path;
 }

@@ -1,6 +1,7 @@
 // Scoring from a synthetic LCM log: tracker error at capture time, goal errors when the controller
 // declares them reached, drops, and the plot/CSV writers.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -32,7 +33,7 @@ void write(lcm::LogFile& log, std::string_view channel, int64_t utime, const Msg
 }
 
 TEST(Scoring, ScoresASyntheticRun) {
-  const std::string dir = ::testing::TempDir() + "/fg_scoring";
+  const std::string dir = ::testing::TempDir() + "/fg_scoring_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   const std::string path = dir + "/run.lcmlog";
   const Eigen::Quaterniond goal_b = cube_face_orientation(1);
