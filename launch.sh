@@ -124,6 +124,13 @@ missing=()
 # The planner answers within 1 ms at p99 only with real-time priority on a loaded machine (planner/README.md).
 rt=()
 [ "$(id -u)" -eq 0 ] && rt=(--rt_priority 50)
+# In real time the loops that stand in for hardware and the control loop run SCHED_FIFO too (as on the
+# real rig), so a busy machine (a build, a benchmark) does not make the tracker miss frames. Lockstep
+# needs no priorities: nothing there runs against the wall clock.
+sim_rt=() trk_rt=() ctl_rt=() pty_rt=()
+if [ "$(id -u)" -eq 0 ] && [ "$clock" = real ]; then
+  sim_rt=(--rt_priority 40) trk_rt=(--rt_priority 30) ctl_rt=(--rt_priority 45) pty_rt=(--rt-priority 20)
+fi
 [ -x "$bin/planner" ] && start_proc planner "$bin/planner" --lcm-url "$lcm_url" "${rt[@]}" || missing+=(planner)
 if [ "$driver" = sim ]; then
   participants=()
@@ -131,14 +138,15 @@ if [ "$driver" = sim ]; then
     participants=(--participants "tracker_sim,controller${perturb:+,tool}")
   fi
   [ -x "$bin/sim_driver" ] && start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock "$clock" \
-    --object "$object" --start "$start" --seed "$seed" --pedestal_delay 0.9 "${participants[@]}" || missing+=(sim_driver)
+    --object "$object" --start "$start" --seed "$seed" --pedestal_delay 0.9 "${participants[@]}" "${sim_rt[@]}" \
+    || missing+=(sim_driver)
   if [ -n "$perturb" ]; then
     [ -x "$bin/fg_perturb" ] && start_proc fg_perturb "$bin/fg_perturb" --lcm-url "$lcm_url" --clock "$clock" \
       --schedule "$perturb" || missing+=(fg_perturb)
   fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
     --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 "${preview[@]}" \
-    || missing+=(tracker_sim)
+    "${trk_rt[@]}" || missing+=(tracker_sim)
 elif [ -n "$port" ]; then
   # A real rig: the servos are on $port and a camera tracker (not started here) publishes OBJECT_POSE.
   # The bus loop meets its 5 ms cycle on a loaded machine only with real-time priority (docs/hw_driver.md).
@@ -157,14 +165,15 @@ else
   if [ -x "$bin/sim_driver" ] && [ -x "$bin/hw_driver" ]; then
     start_proc sim_driver "$bin/sim_driver" --lcm-url "$lcm_url" --clock real --object "$object" \
       --start "$start" --seed "$seed" --pedestal_delay 0.9 --servo-bus pty --servo-link "$servo_link" \
-      --servo-config "$hw_config"
+      --servo-config "$hw_config" "${sim_rt[@]}"
     sim_pid="${pids[-1]}"
     for _ in $(seq 300); do
       { [ -e "$servo_link" ] || ! kill -0 "$sim_pid" 2>/dev/null; } && break
       sleep 0.1
     done
     if [ -e "$servo_link" ]; then
-      start_proc hw_driver "$bin/hw_driver" --lcm-url "$lcm_url" --port "$servo_link" --config "$hw_config"
+      start_proc hw_driver "$bin/hw_driver" --lcm-url "$lcm_url" --port "$servo_link" --config "$hw_config" \
+        "${pty_rt[@]}"
     else
       echo "[launch] sim_driver made no servo bus (see $out/sim_driver.log)" >&2
       missing+=(hw_driver)
@@ -178,14 +187,14 @@ else
   fi
   [ -x "$bin/tracker_sim" ] && start_proc tracker_sim "$bin/tracker_sim" --lcm-url "$lcm_url" --clock "$clock" \
     --object "$object" --start "$start" --seed "$seed" --frames-dir "$out/frames" --frame-every 300 "${preview[@]}" \
-    || missing+=(tracker_sim)
+    "${trk_rt[@]}" || missing+=(tracker_sim)
 fi
 controller_pid=""
 if [ -x "$bin/controller" ]; then
   goal_args=(--goal "$goal")
   [ -n "$sequence" ] && goal_args=(--sequence "$sequence")
   start_proc controller "$bin/controller" --lcm-url "$lcm_url" --clock "$clock" --object "$object" \
-    --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out"
+    --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out" "${ctl_rt[@]}"
   controller_pid="${pids[-1]}"
 else
   missing+=(controller)

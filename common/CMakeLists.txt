@@ -10,6 +10,7 @@ add_library(fg_common
   src/lockstep.cpp
   src/log.cpp
   src/rate_loop.cpp
+  src/realtime.cpp
   src/shutdown.cpp
   src/validate.cpp
 )

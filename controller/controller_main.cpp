@@ -24,6 +24,7 @@
 #include "fg/common/config.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/log.hpp"
+#include "fg/common/realtime.hpp"
 #include "fg/common/safe_subscriber.hpp"
 #include "fg/common/shutdown.hpp"
 #include "fg/controller/goal.hpp"
@@ -46,6 +47,7 @@ struct Options {
   std::string out;
   int64_t seed = 1;
   double rate_hz = channels::kControlRateHz;
+  int rt_priority = 0;  // SCHED_FIFO priority of the control loop with --clock real (0: normal scheduling)
 };
 
 void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
@@ -156,6 +158,8 @@ int do_main(int argc, char** argv) {
   app.add_option("--out", o.out, "folder for controller_result.json");
   app.add_option("--seed", o.seed, "seed (recorded only; the controller is deterministic)");
   app.add_option("--rate", o.rate_hz, "control rate, Hz")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--rt_priority", o.rt_priority, "SCHED_FIFO priority with --clock real (needs root; 0 = normal)")
+      ->check(CLI::Range(0, 99));
   binder.add_to_cli(app);
   try {
     app.parse(argc, argv);
@@ -179,6 +183,7 @@ int do_main(int argc, char** argv) {
     FG_LOG_ERROR("bad task: %s", e.what());
     return 2;
   }
+  if (o.clock == "real" && !apply_rt_priority_flag(o.rt_priority)) return 2;
 
   install_shutdown_handlers();
   std::unique_ptr<Bus> bus;

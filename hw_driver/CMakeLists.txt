@@ -29,7 +29,6 @@ add_library(fg_hw_driver STATIC
   src/config.cpp
   src/hand_bus.cpp
   src/driver_core.cpp
-  src/realtime.cpp
 )
 add_library(fg::hw_driver ALIAS fg_hw_driver)
 target_link_libraries(fg_hw_driver PUBLIC fg_dxl nlohmann_json::nlohmann_json Threads::Threads)
@@ -43,7 +42,7 @@ endif()
 
 # Bench: bus time per cycle from the bytes on the wire, and the sustained rate against the virtual bus.
 add_executable(hw_driver_bench apps/hw_driver_bench_main.cpp)
-target_link_libraries(hw_driver_bench PRIVATE fg_hw_driver fg_dxl_virtual CLI11::CLI11)
+target_link_libraries(hw_driver_bench PRIVATE fg_hw_driver fg_dxl_virtual fg::common CLI11::CLI11)
 
 # A stand-alone virtual servo bus (first-order plant) on a pty, for trying hw_driver without hardware.
 add_executable(virtual_servo_bus apps/virtual_servo_bus_main.cpp)

@@ -31,7 +31,7 @@ add_library(fg::planner_service ALIAS fg_planner_service)
 target_link_libraries(fg_planner_service PUBLIC fg::planner fg::lcmtypes PRIVATE fg::common)
 
 # fg::planner_node: the LCM transport of the service (subscribe PLAN_REQUEST, reply on PLAN).
-add_library(fg_planner_node src/node.cpp src/realtime.cpp)
+add_library(fg_planner_node src/node.cpp)
 add_library(fg::planner_node ALIAS fg_planner_node)
 target_link_libraries(fg_planner_node PUBLIC fg::planner_service fg::common)
 

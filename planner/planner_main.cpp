@@ -20,7 +20,7 @@
 #include "fg/common/log.hpp"
 #include "fg/common/shutdown.hpp"
 #include "fg/planner/node.hpp"
-#include "fg/planner/realtime.hpp"
+#include "fg/common/realtime.hpp"
 #include "fg/planner/service.hpp"
 
 namespace {
@@ -115,7 +115,7 @@ int do_main(int argc, char** argv) {
 
   if (rt_priority > 0) {
     std::string rt_why;
-    if (!fg::planner::set_thread_realtime_priority(rt_priority, &rt_why)) {
+    if (!fg::set_thread_realtime_priority(rt_priority, &rt_why)) {
       FG_LOG_ERROR("cannot set real-time priority %d: %s", rt_priority, rt_why.c_str());
       return 2;
     }

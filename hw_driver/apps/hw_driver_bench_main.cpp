@@ -18,7 +18,7 @@
 #include "fg/hw_driver/driver_core.hpp"
 #include "fg/hw_driver/dxl/units.hpp"
 #include "fg/hw_driver/hand_bus.hpp"
-#include "fg/hw_driver/realtime.hpp"
+#include "fg/common/realtime.hpp"
 #include "fg/hw_driver/serial_port.hpp"
 #include "fg/hw_driver/virtual_servo_bus.hpp"
 
@@ -174,7 +174,7 @@ int do_main(int argc, char** argv) {
   vo.rt_priority = rt_priority;
   if (rt_priority > 0) {
     std::string why;
-    if (!hw::set_realtime_priority(rt_priority, &why)) std::printf("note: %s; running with normal scheduling\n", why.c_str());
+    if (!fg::set_thread_realtime_priority(rt_priority, &why)) std::printf("note: %s; running with normal scheduling\n", why.c_str());
   }
   hw::VirtualServoBus vbus(vo, plant);
   hw::HwDriverConfig cfg;

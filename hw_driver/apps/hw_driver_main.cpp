@@ -25,7 +25,7 @@
 #include "fg/hw_driver/config.hpp"
 #include "fg/hw_driver/driver_core.hpp"
 #include "fg/hw_driver/hand_bus.hpp"
-#include "fg/hw_driver/realtime.hpp"
+#include "fg/common/realtime.hpp"
 #include "fg/hw_driver/serial_port.hpp"
 #include "fglcm/hand_command_t.hpp"
 #include "fglcm/hand_status_t.hpp"
@@ -148,7 +148,7 @@ int do_main(int argc, char** argv) {
   fg::install_shutdown_handlers();
   if (f.rt_priority > 0) {
     std::string why;
-    if (fg::hw_driver::set_realtime_priority(f.rt_priority, &why)) {
+    if (fg::set_thread_realtime_priority(f.rt_priority, &why)) {
       FG_LOG_INFO("bus loop runs at SCHED_FIFO priority %d", f.rt_priority);
     } else {
       FG_LOG_WARN("%s; running with normal scheduling", why.c_str());

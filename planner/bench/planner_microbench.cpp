@@ -26,7 +26,7 @@
 #include "fg/planner/fast_planner.hpp"
 #include "fg/planner/node.hpp"
 #include "fg/planner/paper_planner.hpp"
-#include "fg/planner/realtime.hpp"
+#include "fg/common/realtime.hpp"
 
 namespace {
 
@@ -108,7 +108,7 @@ void BM_LcmRoundTrip(benchmark::State& state) {
   const auto variant = static_cast<int8_t>(state.range(0));
   const int rt = static_cast<int>(state.range(1));
   std::string why;
-  if (rt > 0 && !fg::planner::set_thread_realtime_priority(rt, &why)) {
+  if (rt > 0 && !fg::set_thread_realtime_priority(rt, &why)) {
     state.SkipWithError(("SCHED_FIFO refused: " + why).c_str());
     for (auto _ : state) {
     }
@@ -117,7 +117,7 @@ void BM_LcmRoundTrip(benchmark::State& state) {
   std::atomic<bool> stop{false};
   std::atomic<bool> ready{false};
   std::thread server([&] {
-    if (rt > 0) fg::planner::set_thread_realtime_priority(rt, nullptr);
+    if (rt > 0) fg::set_thread_realtime_priority(rt, nullptr);
     fg::Bus bus(bench_url());
     fg::planner::PlanService service;
     fg::planner::PlannerNode node(bus, service);
@@ -162,7 +162,7 @@ void BM_LcmRoundTrip(benchmark::State& state) {
   }
   stop = true;
   server.join();
-  if (rt > 0) fg::planner::set_thread_realtime_priority(0, nullptr);
+  if (rt > 0) fg::set_thread_realtime_priority(0, nullptr);
   const double p50 = percentile(rtt_us, 50), p99 = percentile(rtt_us, 99), mx = percentile(rtt_us, 100);
   state.counters["p50_us"] = p50;
   state.counters["p99_us"] = p99;

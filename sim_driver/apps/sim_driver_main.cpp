@@ -22,6 +22,7 @@
 #include "fg/common/cube_faces.hpp"
 #include "fg/common/validate.hpp"
 #include "fg/common/lockstep.hpp"
+#include "fg/common/realtime.hpp"
 #include "fg/common/log.hpp"
 #include "fg/common/shutdown.hpp"
 #include "fg/sim/driver_loops.hpp"
@@ -93,6 +94,9 @@ int do_main(int argc, char** argv) {
   bind.add("seed_mm", &cfg.seed_mm, "largest seeded x/y position offset, mm");
   bind.add_to_cli(app);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or udpm ttl=0)");
+  int rt_priority = 0;  // SCHED_FIFO priority of the physics loop with --clock real (0: normal scheduling)
+  app.add_option("--rt_priority", rt_priority, "SCHED_FIFO priority with --clock real (needs root; 0 = normal)")
+      ->check(CLI::Range(0, 99));
   std::string servo_bus = "lcm";
   std::string servo_link;
   std::string servo_config;
@@ -173,6 +177,7 @@ int do_main(int argc, char** argv) {
     std::fprintf(stderr, "sim_driver: %s\n", e.what());
     return 2;
   }
+  if (fg::parse_clock_mode(cfg.clock) == fg::ClockMode::kReal && !fg::apply_rt_priority_flag(rt_priority)) return 2;
   std::unique_ptr<fg::Bus> bus;
   try {
     bus = std::make_unique<fg::Bus>(lcm_url);

@@ -14,6 +14,7 @@
 #include "fg/common/cube_faces.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/log.hpp"
+#include "fg/common/realtime.hpp"
 #include "fg/common/safe_subscriber.hpp"
 #include "fg/common/shutdown.hpp"
 #include "fg/tracker_sim/frame_pipeline.hpp"
@@ -58,7 +59,10 @@ int do_main(int argc, char** argv) {
   double preview_hz = channels::kPreviewRateHz;
   tracker_sim::NodeConfig cfg;
   int64_t seed = 1;
+  int rt_priority = 0;  // SCHED_FIFO priority of the frame loop with --clock real (0: normal scheduling)
   CLI::App app{"Synthetic D415 camera and render-and-compare 6D pose tracker"};
+  app.add_option("--rt_priority", rt_priority, "SCHED_FIFO priority with --clock real (needs root; 0 = normal)")
+      ->check(CLI::Range(0, 99));
   app.add_option("--lcm-url", lcm_url, "LCM URL (default $LCM_DEFAULT_URL or udpm ttl=0)");
   app.add_option("--clock", clock, "real | sim (lockstep participant)")->check(CLI::IsMember({"real", "sim"}));
   app.add_option("--object", cfg.object, "object name: cube, sphere, truck, duck, bunny");
@@ -116,6 +120,7 @@ int do_main(int argc, char** argv) {
     FG_LOG_ERROR("%s", e.what());
     return 2;
   }
+  if (clock == "real" && !apply_rt_priority_flag(rt_priority)) return 2;
 
   install_shutdown_handlers();
   std::unique_ptr<Bus> bus;
