@@ -151,6 +151,7 @@ void HandSim::reset() {
 }
 
 void HandSim::place_object(const Pose& pose) {
+  if (steps_ != 0) throw SimError("place_object: the object can only be placed before the first step (reset first)");
   for (int i = 0; i < 3; ++i) d_->qpos[object_qpos_ + i] = pose.position[i];
   mjtNum q[4] = {pose.orientation[0], pose.orientation[1], pose.orientation[2], pose.orientation[3]};
   mju_normalize4(q);

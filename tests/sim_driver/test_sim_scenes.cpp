@@ -70,8 +70,9 @@ TEST_P(Scene, ExposesHandGeometryForTheRenderer) {
 
 INSTANTIATE_TEST_SUITE_P(AllObjects, Scene, ::testing::Values("cube", "sphere", "truck", "duck", "bunny"));
 
-// Model parameters (a heavier object here) can be varied before the first step, never after.
-TEST(SceneVariation, ModelEditsApplyBeforeTheFirstStepOnly) {
+// Model parameters (a heavier object here) can be varied, and the object placed, before the first step;
+// after it the object moves only by contact.
+TEST(SceneVariation, ModelEditsAndPlacementOnlyBeforeTheFirstStep) {
   HandSim sim(config_for("cube"));
   const int body = mj_name2id(sim.model(), mjOBJ_BODY, "object");
   ASSERT_GE(body, 0);
@@ -81,6 +82,9 @@ TEST(SceneVariation, ModelEditsApplyBeforeTheFirstStepOnly) {
   EXPECT_THROW(sim.modify_model({}), SimError);
   sim.step(1);
   EXPECT_THROW(sim.modify_model([](mjModel* m) { m->opt.timestep *= 2; }), SimError);
+  EXPECT_THROW(sim.place_object(Pose{}), SimError) << "after the first step the object moves only by contact";
+  sim.reset();
+  EXPECT_NO_THROW(sim.place_object(sim.object_state().pose));
   EXPECT_DOUBLE_EQ(sim.model()->body_mass[body], 1.5 * mass);
 }
 

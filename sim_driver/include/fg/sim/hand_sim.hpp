@@ -89,7 +89,8 @@ class HandSim {
 
   // Back to the scene's initial state: hand open, object on the pedestal, servos at zero, latches clear.
   void reset();
-  // Initial placement of the object (call right after reset()); the pedestal moves under it.
+  // Initial placement of the object, before the first step after construction or reset(); the pedestal
+  // moves under it. Throws SimError once stepping began: after that the object moves only by contact.
   void place_object(const Pose& pose);
 
   void set_goals(const HandGoals& goals);
