@@ -65,7 +65,7 @@ add_custom_target(fg_assets ALL DEPENDS ${FG_ASSETS_STAMP})
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 add_library(fg_sim_render render/src/offscreen_renderer.cpp render/src/truth_replay.cpp render/src/contact_sheet.cpp)
 target_include_directories(fg_sim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)
-target_link_libraries(fg_sim_render PUBLIC mujoco::mujoco fg_sim fg::lcmtypes opencv_core PRIVATE OpenGL::EGL opencv_imgproc)
+target_link_libraries(fg_sim_render PUBLIC mujoco::mujoco fg_sim fg::common fg::lcmtypes opencv_core PRIVATE OpenGL::EGL opencv_imgproc)
 
 add_executable(sim_render apps/sim_render_main.cpp)
 target_link_libraries(sim_render PRIVATE fg_sim fg_sim_render CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)

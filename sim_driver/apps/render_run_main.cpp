@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fg/common/channels.hpp"
+#include "fg/common/health.hpp"
 #include "fg/sim/contact_sheet.hpp"
 #include "fg/sim/hand_sim.hpp"
 #include "fg/sim/offscreen_renderer.hpp"
@@ -64,7 +65,7 @@ int do_main(int argc, char** argv) {
       if (first_utime < 0) first_utime = t.utime;
       if (t.utime < next_utime) continue;
       if (!replay) {
-        const std::string object = fg::sim::truth_object_name(t);
+        const std::string object = fg::get_text(t.object_name);
         if (!fg::sim::is_object_name(object)) {
           ++skipped;
           continue;
@@ -84,7 +85,7 @@ int do_main(int argc, char** argv) {
       cv::Mat bgr;
       cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
       char label[96];
-      std::snprintf(label, sizeof(label), "%s t=%.1fs%s", fg::sim::truth_object_name(t).c_str(),
+      std::snprintf(label, sizeof(label), "%s t=%.1fs%s", fg::get_text(t.object_name).c_str(),
                     (t.utime - first_utime) * 1e-6, t.object_dropped ? " DROPPED" : "");
       cv::putText(bgr, label, {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {235, 235, 235}, 2, cv::LINE_AA);
       char name[64];

@@ -10,6 +10,7 @@
 
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
+#include "fg/common/health.hpp"
 #include "fg/common/safe_subscriber.hpp"
 #include "fg/sim/driver_node.hpp"
 #include "fg/sim/grasp.hpp"
@@ -78,7 +79,7 @@ TEST(TruthReplay, RefusesSamplesThatDoNotFit) {
   ASSERT_TRUE(rec.truth.has_message());
   TruthReplay dut(FG_SIM_TEST_MODELS_DIR, "cube");
   fglcm::sim_truth_t t = rec.truth.latest();
-  EXPECT_EQ(truth_object_name(t), "cube");
+  EXPECT_EQ(get_text(t.object_name), "cube");
   fglcm::sim_truth_t other = t;
   std::memset(other.object_name, 0, sizeof(other.object_name));
   std::memcpy(other.object_name, "duck", 4);

@@ -684,6 +684,10 @@ void ModelQExecutor::plan_settle() {
     plan_open_fingers(cfg_.finger_open_speed);
   }
   plan_wait_rest("settle: rest", 0.1, 1.0);
+  plan_mark_settled();
+}
+
+void ModelQExecutor::plan_mark_settled() {
   Phase mark;
   mark.name = "settled";
   mark.tick = [this] {
@@ -979,13 +983,7 @@ bool ModelQExecutor::plan_next() {
         if (cfg_.grasp_pair_first) {
           // Placed with the centre of mass under the axle: it hangs settled.
           plan_wait_rest("grasp: rest", 0.2, 1.5);
-          Phase mark;
-          mark.name = "settled";
-          mark.tick = [this] {
-            settled_ = true;
-            return true;
-          };
-          phases_.push_back(std::move(mark));
+          plan_mark_settled();
         } else {
           plan_settle();
         }

@@ -7,18 +7,12 @@
 
 #include <mujoco/mujoco.h>
 
+#include "fg/common/health.hpp"
 #include "fg/sim/mujoco_handlers.hpp"
 
 namespace fg::sim {
 
 namespace fs = std::filesystem;
-
-std::string truth_object_name(const fglcm::sim_truth_t& truth) {
-  const auto* begin = reinterpret_cast<const char*>(truth.object_name);
-  const auto* end = std::find(begin, begin + sizeof(truth.object_name), '\0');
-  if (end == begin + sizeof(truth.object_name)) return "";
-  return std::string(begin, end);
-}
 
 TruthReplay::TruthReplay(const std::string& models_dir, const std::string& object) : object_(object) {
   install_headless_mujoco_handlers();
@@ -55,8 +49,8 @@ TruthReplay::~TruthReplay() {
 }
 
 void TruthReplay::show(const fglcm::sim_truth_t& t) {
-  if (truth_object_name(t) != object_) {
-    throw ReplayError("the sample is of '" + truth_object_name(t) + "', the scene of '" + object_ + "'");
+  if (get_text(t.object_name) != object_) {
+    throw ReplayError("the sample is of '" + get_text(t.object_name) + "', the scene of '" + object_ + "'");
   }
   if (t.num_geoms != n_hand_) {
     throw ReplayError("the sample has " + std::to_string(t.num_geoms) + " hand geoms, the scene " +

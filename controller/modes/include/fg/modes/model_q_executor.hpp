@@ -241,6 +241,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol, bool must_reach,
                   bool long_timeout, double gain_y = 0.0);  // gain_y 0: servo_gain_y
   void plan_wait_rest(const std::string& name, double min_s, double max_s);
+  void plan_mark_settled();  // a phase that records the settled state (centre of mass under the axle)
   void plan_yaw_regrasp();
   void plan_roll_cycle(double cycle_target);
   void plan_palm_rezero();

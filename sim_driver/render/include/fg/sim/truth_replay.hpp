@@ -46,7 +46,4 @@ class TruthReplay {
   int n_hand_ = 0;  // geoms on bodies other than the world and the object, in id order (as in SIM_TRUTH)
 };
 
-// The object named in a truth message (NUL-padded ASCII), "" if it is not terminated.
-std::string truth_object_name(const fglcm::sim_truth_t& truth);
-
 }  // namespace fg::sim
