@@ -113,14 +113,7 @@ int do_main(int argc, char** argv) {
     return 2;
   }
 
-  if (rt_priority > 0) {
-    std::string rt_why;
-    if (!fg::set_thread_realtime_priority(rt_priority, &rt_why)) {
-      FG_LOG_ERROR("cannot set real-time priority %d: %s", rt_priority, rt_why.c_str());
-      return 2;
-    }
-    FG_LOG_INFO("serving at SCHED_FIFO priority %d", rt_priority);
-  }
+  if (!fg::apply_rt_priority_flag(rt_priority)) return 2;
   fg::install_shutdown_handlers();
   std::unique_ptr<fg::Bus> bus;
   try {
