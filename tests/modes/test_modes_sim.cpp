@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -100,6 +102,39 @@ TEST(ModesSim, RollNinetyBySwingAndSmallRoll) {
   ASSERT_EQ(s.status, Status::kDone) << s.failure;
   EXPECT_NEAR(relative_twists(r2.q(), q0).x(), -15 * kDeg, 7.5 * kDeg);
   EXPECT_FALSE(r2.rig->sim().dropped());
+}
+
+// A swing that lands well off the square it aimed at (forced here by a swing gain that is wrong and not
+// learned) is squared by 3-4 while 1-2 keep pinching: no re-grasp by 1-2 after the swing.
+TEST(ModesSim, RollLandingOffSquareIsSquaredInThePinch) {
+  RigConfig rc;
+  rc.seed = 11;
+  SimRig rig(rc);
+  GaitConfig gc;
+  gc.swing_gain = 0.80;  // asks about 112 deg for 90: lands 10-15 deg past the square
+  gc.swing_gain_learn_rate = 0.0;
+  ModelQExecutor ex(rig.object_model(), gc);
+  std::vector<std::string> trace;
+  ex.set_trace([&trace](const std::string& s) { trace.push_back(s); });
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+  const double t0 = rig.sim().time();
+  trace.clear();
+  const StepResult s = rig.act(ex, {Mode::kRotX, 90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_FALSE(rig.sim().dropped());
+  bool swung = false, squared = false, opened_after_swing = false;
+  for (const std::string& t : trace) {
+    if (t.find("end roll: swung") != std::string::npos) swung = true;
+    if (t.find("squared in the pinch") != std::string::npos) squared = true;
+    if (swung && t.find("end 1-2 open") != std::string::npos) opened_after_swing = true;
+  }
+  EXPECT_TRUE(swung);
+  EXPECT_TRUE(squared);
+  EXPECT_FALSE(opened_after_swing);
+  const Eigen::Vector3d tw = relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0);
+  EXPECT_NEAR(tw.x(), 90 * kDeg, 3 * kDeg);
+  EXPECT_LE(rig.sim().time() - t0, 8.0);
 }
 
 TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {

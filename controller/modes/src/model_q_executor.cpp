@@ -420,7 +420,7 @@ void ModelQExecutor::plan_open_pair() {
     // 3-4's moderate-friction pads, touching well above the centre of mass, cannot hold a cube tilted
     // about x: near 45 deg they wedge it down and out. While 1-2 still pinch (the axle is free in
     // torsion) 3-4 turn it square with their differential, by feedback on the measured tilt.
-    plan_square_in_grip();
+    plan_square_in_grip(cfg_.square_tol, cfg_.square_gain, true);
   }
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
   Phase ph;
@@ -483,42 +483,36 @@ void ModelQExecutor::plan_loosen_pair(double current) {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_square_in_grip() {
-  auto goal = std::make_shared<double>(0.0);
+void ModelQExecutor::plan_square_in_grip(double tol, double gain, bool must_reach) {
   auto ok_since = std::make_shared<int64_t>(-1);
   Phase ph;
   ph.name = "3-4 square the tilt";
   ph.max_s = cfg_.square_timeout_s + 1.0;
-  ph.enter = [this, goal, ok_since] {
+  ph.enter = [this, ok_since] {
     *ok_since = -1;
     servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
-    const double r = roll_residual();
-    // Nearest square, or the one ahead in the running roll's direction when close to the middle.
-    (void)r;
-    *goal = 0.0;  // the nearest square (roll landings keep clear of the middle, see plan_roll_cycle)
   };
-  ph.tick = [this, goal, ok_since] {
+  ph.tick = [this, ok_since, tol, gain, must_reach] {
     if (std::abs(palm()) > 0.05) return true;  // palm turned (yaw hand-over): not about hand x, skip
     if (!have_pose()) return false;
-    double r = roll_residual();
-    if (std::abs(*goal) > 0.0 && std::copysign(1.0, r) != std::copysign(1.0, *goal) && std::abs(r) > 0.3) {
-      r += std::copysign(object_.yaw_period, *goal);  // wrapped past the middle: same branch
-    }
-    const double e = *goal - r;
+    const double e = -roll_residual();  // to the nearest square
     if (1e-6 * static_cast<double>(now_ - phase_start_) >= cfg_.square_timeout_s) {
-      if (std::abs(e) < cfg_.square_accept) return true;
+      if (!must_reach || std::abs(e) < cfg_.square_accept) {
+        if (trace_ && std::abs(e) >= tol) trace(fmt("%s: %.1f deg short at the timeout", phase_name_.c_str(), e * 180 / M_PI));
+        return true;
+      }
       // 1-2 must not let go of a cube 3-4 cannot hold: stop, holding with both pairs.
       fail(fmt("3-4 could not square the cube's tilt (%.1f deg left)", e * 180 / M_PI));
       return false;
     }
-    if (std::abs(e) < cfg_.square_tol) {
+    if (std::abs(e) < tol) {
       if (*ok_since < 0) *ok_since = now_;
       return 1e-6 * static_cast<double>(now_ - *ok_since) > 0.1;
     }
     *ok_since = -1;
     const double lim = cfg_.servo_rate * dt_;
-    servo_d_ += std::clamp(cfg_.square_gain * e * dt_, -lim, lim);
+    servo_d_ += std::clamp(gain * e * dt_, -lim, lim);
     servo_d_ = std::clamp(servo_d_, -cfg_.square_max_difference, cfg_.square_max_difference);
     set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
     return false;
@@ -543,7 +537,8 @@ void ModelQExecutor::plan_open_fingers(double speed) {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_release_fingers(double pinch_current, double after_current) {
+void ModelQExecutor::plan_release_fingers(double pinch_current, double after_current, double speed) {
+  if (speed <= 0.0) speed = cfg_.finger_release_speed;
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
   auto free_since = std::make_shared<int64_t>(-1);
   Phase ph;
@@ -555,10 +550,10 @@ void ModelQExecutor::plan_release_fingers(double pinch_current, double after_cur
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
     set_pair(cfg_.pair_close_goal, pinch_current, cfg_.pair_speed);
   };
-  ph.tick = [this, free_since, after_current] {
+  ph.tick = [this, free_since, after_current, speed] {
     const bool free = motors_.current[kF3] < cfg_.finger_free_current && motors_.current[kF4] < cfg_.finger_free_current;
     if (*free_since < 0) {
-      servo_s_ -= cfg_.finger_release_speed * dt_;
+      servo_s_ -= speed * dt_;
       set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
       if (free && servo_s_ < fingers_contact_mean_ - 0.02) {
         *free_since = now_;
@@ -654,17 +649,19 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
   phases_.push_back(std::move(ph));
 }
 
+bool ModelQExecutor::resting() const {
+  // Judged on frames captured since the phase began (the estimates arrive with latency).
+  return history_.count_since(phase_start_) >= static_cast<std::size_t>(cfg_.pose_window) &&
+         history_.angular_speed(150000) < cfg_.rest_angular_speed &&
+         history_.linear_speed(150000) < cfg_.rest_linear_speed;
+}
+
 void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, double max_s) {
   Phase ph;
   ph.name = name;
   ph.min_s = min_s;
   ph.max_s = max_s;
-  ph.tick = [this] {
-    // Judged on frames captured since the phase began (the estimates arrive with latency).
-    return history_.count_since(phase_start_) >= static_cast<std::size_t>(cfg_.pose_window) &&
-           history_.angular_speed(150000) < cfg_.rest_angular_speed &&
-           history_.linear_speed(150000) < cfg_.rest_linear_speed;
-  };
+  ph.tick = [this] { return resting(); };
   phases_.push_back(std::move(ph));
 }
 
@@ -782,7 +779,26 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   };
   phases_.push_back(std::move(mark));
   plan_release_fingers(cfg_.pair_release_current, cfg_.pair_swing_current);
-  plan_wait_rest("roll: swing", 0.3, cfg_.swing_timeout_s);
+  {
+    // The swing ends when the object rests with its centre of mass under the axle (or at the
+    // timeout). Seen once in 20 randomised runs: the object rested 7 mm off the axle 0.5 s into the
+    // swing; ending there, the full re-pinch caught it mid-swing, it landed 30 deg off a square and
+    // the next take could not square it.
+    auto reported = std::make_shared<bool>(false);
+    Phase ph;
+    ph.name = "roll: swing";
+    ph.min_s = 0.3;
+    ph.max_s = cfg_.swing_timeout_s;
+    ph.enter = [reported] { *reported = false; };
+    ph.tick = [this, reported] {
+      if (!resting()) return false;
+      if (std::abs(com().y()) < cfg_.swing_rest_offset) return true;
+      if (trace_ && !*reported) trace(fmt("swing at rest %.1f mm off the axle: waiting", 1e3 * com().y()));
+      *reported = true;
+      return false;
+    };
+    phases_.push_back(std::move(ph));
+  }
   Phase swung;
   swung.name = "roll: swung";
   swung.tick = [this] {
@@ -944,10 +960,21 @@ bool ModelQExecutor::plan_roll_correction(double rem) {
   target -= p * std::round(target / p);
   if (std::abs(target) > cfg_.roll_correct_band) return false;
   if (trace_) {
-    trace(fmt("roll: landed %.1f deg off the target (%.1f deg from a square): squared by a settle", rem * 180 / M_PI,
-              target * 180 / M_PI));
+    trace(fmt("roll: landed %.1f deg off the target (%.1f deg from a square): squared %s", rem * 180 / M_PI,
+              target * 180 / M_PI, cfg_.roll_correct_in_pinch ? "in the pinch" : "by a settle"));
   }
-  plan_settle();
+  if (!cfg_.roll_correct_in_pinch) {
+    plan_settle();
+    return true;
+  }
+  // 3-4 close on the hanging cube and turn it square by their difference while 1-2 keep their full
+  // pinch, then let go with the difference kept: about 1.5 s, where a settle (1-2 open, place under
+  // the axle, re-pinch) takes 3.5-4.5 s. Only squaring holds this way: a turn away from a square
+  // (tried, to 15 deg) springs back as 3-4 let go, because the pinch pads are nearly free in torsion.
+  plan_close_fingers(cfg_.finger_squeeze);
+  plan_square_in_grip(cfg_.roll_correct_square_tol, cfg_.roll_correct_square_gain, false);
+  plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+  plan_wait_rest("roll: squared", 0.1, 1.0);
   return true;
 }
 

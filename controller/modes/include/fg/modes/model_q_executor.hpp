@@ -126,13 +126,19 @@ struct GaitConfig {
   bool swing_lower = true;               // always swing from swing_radius (lowering by controlled slip
                                          // when needed); false: from the depth it already hangs at
   double swing_timeout_s = 2.5;
+  double swing_rest_offset = 0.003;      // m: a swing is over when the centre of mass rests this close to
+                                         // straight under the axle
   // Final correction of a roll whose target is a square (objects with square faces): a landing more
   // than roll_correct_tol off the target, with the target within roll_correct_band of a square, is
-  // squared by a settle (3-4 take, which squares the tilt, 1-2 re-pinch under the centre of mass). The
-  // swing's landing scatters by several degrees at the tracker's latency; the squaring is feedback.
+  // squared, by 3-4 while 1-2 keep their pinch (roll_correct_in_pinch) or by a settle (3-4 take, which
+  // squares the tilt, 1-2 re-pinch under the centre of mass). The swing's landing scatters by several
+  // degrees at the tracker's latency; the squaring is feedback.
   bool roll_correct = true;
   double roll_correct_tol = 0.05;        // rad (2.9 deg)
   double roll_correct_band = 0.09;       // rad (5.2 deg)
+  bool roll_correct_in_pinch = true;     // squared by 3-4 while 1-2 keep pinching (else by a settle)
+  double roll_correct_square_tol = 0.02;   // rad (1.1 deg): tolerance of that squaring
+  double roll_correct_square_gain = 1.2;   // its gain (square_gain's 0.4 left 1 deg for 2 s)
   // Roll by 3-4's differential instead of the swing (objects whose centre of mass stays on the pinch
   // axle, a sphere): 1-2 pinch, 3-4 close and stroke their half-difference toward the wanted roll (by
   // feedback on the estimate), 3-4 open; repeated.
@@ -232,11 +238,13 @@ class ModelQExecutor : public ModeExecutor {
   void plan_open_pair();
   void plan_close_pair(double current);
   void plan_loosen_pair(double current);
-  void plan_square_in_grip();
+  // 3-4 (closed on the object, 1-2 pinching, palm at zero) turn it square about the pinch axle by their
+  // difference; must_reach: fail at the timeout unless within square_accept (1-2 are to let go next).
+  void plan_square_in_grip(double tol, double gain, bool must_reach);
   void plan_open_fingers(double speed);
   // Coordinated release onto the 1-2 pinch: the 3-4 tendon sum falls, their difference is kept (the
   // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
-  void plan_release_fingers(double pinch_current, double after_current);
+  void plan_release_fingers(double pinch_current, double after_current, double speed = 0.0);  // 0: finger_release_speed
   void plan_palm(std::function<double()> target, const std::string& name);
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol, bool must_reach,
                   bool long_timeout, double gain_y = 0.0);  // gain_y 0: servo_gain_y
@@ -253,6 +261,7 @@ class ModelQExecutor : public ModeExecutor {
   Eigen::Vector3d com() const;                 // windowed mean, hand frame
   Eigen::Quaterniond orientation() const;      // windowed mean
   bool have_pose() const { return !history_.empty(); }
+  bool resting() const;                        // at rest on the frames since the phase began
   double yaw_residual() const;                 // object yaw modulo its period, rad
   double roll_residual() const;                // object tilt about x modulo its period, rad
   void checkpoint();                           // accumulate measured progress since the last call
