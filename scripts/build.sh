@@ -12,9 +12,10 @@ if [ "${CI:-}" = "true" ] || [ "${FG_WERROR:-}" = "ON" ]; then werror=ON; fi
 generator=()
 if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
 echo "[build] configuring $build (warnings as errors: $werror)"
+mkdir -p "$build"
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DFG_WERROR="$werror" \
-  -DFG_AREAS="planner;sim_driver;tracker_sim;controller;hw_driver" >"$build.configure.log" 2>&1 || {
-  cat "$build.configure.log" >&2
+  -DFG_AREAS="planner;sim_driver;tracker_sim;controller;hw_driver" >"$build/configure.log" 2>&1 || {
+  cat "$build/configure.log" >&2
   echo "[build] ERROR: cmake configure failed (log above)" >&2
   exit 1
 }
