@@ -537,8 +537,7 @@ void ModelQExecutor::plan_open_fingers(double speed) {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_release_fingers(double pinch_current, double after_current, double speed) {
-  if (speed <= 0.0) speed = cfg_.finger_release_speed;
+void ModelQExecutor::plan_release_fingers(double pinch_current, double after_current) {
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
   auto free_since = std::make_shared<int64_t>(-1);
   Phase ph;
@@ -550,10 +549,10 @@ void ModelQExecutor::plan_release_fingers(double pinch_current, double after_cur
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
     set_pair(cfg_.pair_close_goal, pinch_current, cfg_.pair_speed);
   };
-  ph.tick = [this, free_since, after_current, speed] {
+  ph.tick = [this, free_since, after_current] {
     const bool free = motors_.current[kF3] < cfg_.finger_free_current && motors_.current[kF4] < cfg_.finger_free_current;
     if (*free_since < 0) {
-      servo_s_ -= speed * dt_;
+      servo_s_ -= cfg_.finger_release_speed * dt_;
       set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
       if (free && servo_s_ < fingers_contact_mean_ - 0.02) {
         *free_since = now_;

@@ -244,7 +244,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_open_fingers(double speed);
   // Coordinated release onto the 1-2 pinch: the 3-4 tendon sum falls, their difference is kept (the
   // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
-  void plan_release_fingers(double pinch_current, double after_current, double speed = 0.0);  // 0: finger_release_speed
+  void plan_release_fingers(double pinch_current, double after_current);
   void plan_palm(std::function<double()> target, const std::string& name);
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol, bool must_reach,
                   bool long_timeout, double gain_y = 0.0);  // gain_y 0: servo_gain_y
