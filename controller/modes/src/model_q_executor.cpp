@@ -375,17 +375,18 @@ void ModelQExecutor::set_palm(double goal) {
 // ---------------------------------------------------------------------------------------------------
 // Primitive phases
 
-void ModelQExecutor::plan_close_fingers(double squeeze) {
+void ModelQExecutor::plan_close_fingers(double squeeze, double speed) {
+  if (speed <= 0.0) speed = cfg_.finger_approach_speed;
   plan_grasp_ = (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kBoth) ? GraspState::kBoth
                                                                                        : GraspState::kFingers;
   Phase ph;
   ph.name = "3-4 close";
   ph.max_s = 2.5;
   ph.timeout_fails = true;
-  ph.enter = [this] {
+  ph.enter = [this, speed] {
     contact_[0] = contact_[1] = false;
     contact_time_ = -1;
-    set_fingers(cfg_.finger_max + 0.1, cfg_.finger_max + 0.1, finger_current(), cfg_.finger_approach_speed);
+    set_fingers(cfg_.finger_max + 0.1, cfg_.finger_max + 0.1, finger_current(), speed);
   };
   ph.tick = [this, squeeze] {
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
@@ -970,7 +971,7 @@ bool ModelQExecutor::plan_roll_correction(double rem) {
   // pinch, then let go with the difference kept: about 1.5 s, where a settle (1-2 open, place under
   // the axle, re-pinch) takes 3.5-4.5 s. Only squaring holds this way: a turn away from a square
   // (tried, to 15 deg) springs back as 3-4 let go, because the pinch pads are nearly free in torsion.
-  plan_close_fingers(cfg_.finger_squeeze);
+  plan_close_fingers(cfg_.finger_squeeze, cfg_.roll_correct_approach_speed);
   plan_square_in_grip(cfg_.roll_correct_square_tol, cfg_.roll_correct_square_gain, false);
   plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
   plan_wait_rest("roll: squared", 0.1, 1.0);

@@ -139,6 +139,11 @@ struct GaitConfig {
   bool roll_correct_in_pinch = true;     // squared by 3-4 while 1-2 keep pinching (else by a settle)
   double roll_correct_square_tol = 0.02;   // rad (1.1 deg): tolerance of that squaring
   double roll_correct_square_gain = 1.2;   // its gain (square_gain's 0.4 left 1 deg for 2 s)
+  // rad/s of 3-4 closing on the hanging cube for that squaring (0: finger_approach_speed). 2.5 for every
+  // 3-4 close dropped the cube in 1 of 20 randomised runs (a z step, a small roll); for the roll's take
+  // as well it knocked the cube in yaw (7.3 deg off-axis in 15 deg rolls, was 4.9); here it saves 0.3 s
+  // per 90 deg of roll.
+  double roll_correct_approach_speed = 2.5;
   // Roll by 3-4's differential instead of the swing (objects whose centre of mass stays on the pinch
   // axle, a sphere): 1-2 pinch, 3-4 close and stroke their half-difference toward the wanted roll (by
   // feedback on the estimate), 3-4 open; repeated.
@@ -234,7 +239,7 @@ class ModelQExecutor : public ModeExecutor {
   // Planning of the next phases of the running job; false when the job is complete.
   bool plan_next();
   void plan_settle();
-  void plan_close_fingers(double squeeze);
+  void plan_close_fingers(double squeeze, double speed = 0.0);  // speed 0: finger_approach_speed
   void plan_open_pair();
   void plan_close_pair(double current);
   void plan_loosen_pair(double current);
