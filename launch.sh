@@ -28,6 +28,8 @@ Running
                        simulated hand's motors as XM430 servos on a pseudo-terminal
   --hw-config FILE     hw_driver configuration (default hw_driver/config/model_q.json with --port,
                        hw_driver/config/model_q_sim.json without)
+  --gait FILE          JSON of gait parameters for the controller's mode library (keys: GaitConfig
+                       fields, controller/modes/include/fg/modes/model_q_executor.hpp)
   --out DIR            output folder (default runs/<date>-<object>)
   --lcm-url URL        LCM bus (default: $LCM_DEFAULT_URL or udpm ttl=0 on this host)
   --duration S         stop after S seconds of wall time (default: until the task ends, 600 s cap)
@@ -41,7 +43,7 @@ USAGE
 }
 
 object=cube start=A goal=B sequence="" perturb="" seed=1 clock=real driver=sim port="" hw_config=""
-out="" lcm_url="" duration="" do_build=1
+out="" lcm_url="" duration="" do_build=1 gait=""
 need() { [ $# -ge 2 ] || { echo "launch.sh: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -56,6 +58,7 @@ while [ $# -gt 0 ]; do
     --driver) need "$@"; driver="$2"; shift 2 ;;
     --port) need "$@"; port="$2"; shift 2 ;;
     --hw-config) need "$@"; hw_config="$2"; shift 2 ;;
+    --gait) need "$@"; gait="$2"; shift 2 ;;
     --out) need "$@"; out="$2"; shift 2 ;;
     --lcm-url) need "$@"; lcm_url="$2"; shift 2 ;;
     --duration) need "$@"; duration="$2"; shift 2 ;;
@@ -69,6 +72,10 @@ case "$driver" in sim|hw) ;; *) echo "launch.sh: --driver must be sim or hw" >&2
 [[ "$seed" =~ ^[0-9]+$ ]] || { echo "launch.sh: --seed must be a non-negative integer" >&2; exit 2; }
 if [ -n "$duration" ] && ! [[ "$duration" =~ ^[0-9]+([.][0-9]+)?$ ]]; then
   echo "launch.sh: --duration must be a number of seconds" >&2; exit 2
+fi
+if [ -n "$gait" ]; then
+  [ -f "$gait" ] || { echo "launch.sh: --gait: no such file '$gait'" >&2; exit 2; }
+  gait="$(cd "$(dirname "$gait")" && pwd)/$(basename "$gait")"
 fi
 if [ "$driver" = hw ] && [ "$clock" = sim ]; then
   echo "launch.sh: --driver hw runs in real time only (--clock real)" >&2; exit 2
@@ -193,6 +200,7 @@ controller_pid=""
 if [ -x "$bin/controller" ]; then
   goal_args=(--goal "$goal")
   [ -n "$sequence" ] && goal_args=(--sequence "$sequence")
+  [ -n "$gait" ] && goal_args+=(--gait "$gait")
   start_proc controller "$bin/controller" --lcm-url "$lcm_url" --clock "$clock" --object "$object" \
     --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out" "${ctl_rt[@]}"
   controller_pid="${pids[-1]}"

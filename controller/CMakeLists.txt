@@ -25,7 +25,7 @@ target_link_libraries(score_run PRIVATE fg::scoring CLI11::CLI11)
 # The controller process needs the Model Q mode library (modes/).
 if(TARGET fg_modes AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/modes/include/fg/modes/model_q_modes.hpp)
   add_executable(controller controller_main.cpp)
-  target_link_libraries(controller PRIVATE fg::controller fg::modes CLI11::CLI11)
+  target_link_libraries(controller PRIVATE fg::controller fg::modes fg::modes_config CLI11::CLI11)
 else()
   message(STATUS "controller: the mode library (controller/modes) is not ready; the controller process is not built")
 endif()

@@ -22,6 +22,7 @@
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
 #include "fg/common/config.hpp"
+#include "fg/modes/gait_config_io.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/log.hpp"
 #include "fg/common/realtime.hpp"
@@ -48,6 +49,7 @@ struct Options {
   int64_t seed = 1;
   double rate_hz = channels::kControlRateHz;
   int rt_priority = 0;  // SCHED_FIFO priority of the control loop with --clock real (0: normal scheduling)
+  std::string gait;     // JSON file of gait-parameter overrides (empty: the object's defaults)
 };
 
 void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
@@ -158,6 +160,7 @@ int do_main(int argc, char** argv) {
   app.add_option("--out", o.out, "folder for controller_result.json");
   app.add_option("--seed", o.seed, "seed (recorded only; the controller is deterministic)");
   app.add_option("--rate", o.rate_hz, "control rate, Hz")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--gait", o.gait, "JSON file of gait parameters (keys: GaitConfig field names) over the object's");
   app.add_option("--rt_priority", o.rt_priority, "SCHED_FIFO priority with --clock real (needs root; 0 = normal)")
       ->check(CLI::Range(0, 99));
   binder.add_to_cli(app);
@@ -178,6 +181,7 @@ int do_main(int argc, char** argv) {
                                : controller::parse_face_sequence(o.sequence);
     if (!o.position.empty()) goals.back().position = controller::parse_position(o.position);
     mode_cfg = modes::model_q_config_for(o.object);
+    if (!o.gait.empty()) mode_cfg.gait = modes::load_gait_overrides(o.gait, mode_cfg.gait);
     ctl = std::make_unique<controller::ObjectControl>(cfg, goals, modes::make_model_q_executor(mode_cfg));
   } catch (const std::exception& e) {
     FG_LOG_ERROR("bad task: %s", e.what());
@@ -288,6 +292,8 @@ int do_main(int argc, char** argv) {
   const double elapsed = first_utime < 0 ? 0.0 : (ticks->now_utime() - first_utime) * 1e-6;
   const int64_t rejected = pose_sub.rejected() + status_sub.rejected() + plan_sub.rejected();
   nlohmann::json config = binder.to_json();
+  config["gait"] = modes::gait_to_json(mode_cfg.gait);
+  if (!o.gait.empty()) config["gait_file"] = o.gait;
   write_result(o.out, o, *ctl, config, elapsed, ticks->overruns(), rejected);
   FG_LOG_INFO("%s: %s", controller::phase_name(ctl->phase()),
               ctl->succeeded() ? "goal reached" : controller::stop_reason_name(ctl->stop_reason()));

@@ -12,6 +12,12 @@ add_library(fg::modes ALIAS fg_modes)
 target_include_directories(fg_modes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fg_modes PUBLIC Eigen3::Eigen)
 
+# Gait parameters from JSON (--gait FILE of the controller and mode_characterize); kept out of fg_modes
+# so that the executor library stays free of the bus and configuration stack.
+add_library(fg_modes_config src/gait_config_io.cpp)
+add_library(fg::modes_config ALIAS fg_modes_config)
+target_link_libraries(fg_modes_config PUBLIC fg::modes fg::common)
+
 if(TARGET fg_sim)
   add_library(fg_modes_sim
     sim/src/sim_rig.cpp
@@ -22,7 +28,7 @@ if(TARGET fg_sim)
   target_link_libraries(fg_modes_sim PUBLIC fg::modes fg::sim mujoco::mujoco PRIVATE ${OpenCV_LIBS})
 
   add_executable(mode_characterize apps/mode_characterize_main.cpp)
-  target_link_libraries(mode_characterize PRIVATE fg::modes_sim CLI11::CLI11)
+  target_link_libraries(mode_characterize PRIVATE fg::modes_sim fg::modes_config CLI11::CLI11)
   if(TARGET fg_assets)
     add_dependencies(mode_characterize fg_assets)
   endif()

@@ -30,6 +30,9 @@ add_test(NAME common.launch_help COMMAND ${FG_SOURCE_DIR}/launch.sh --help)
 set_tests_properties(common.launch_help PROPERTIES LABELS common PASS_REGULAR_EXPRESSION "Usage: ./launch.sh")
 add_test(NAME common.launch_rejects_bad_flag COMMAND ${FG_SOURCE_DIR}/launch.sh --no-such-flag)
 set_tests_properties(common.launch_rejects_bad_flag PROPERTIES LABELS common WILL_FAIL TRUE)
+add_test(NAME common.launch_rejects_a_missing_gait_file COMMAND ${FG_SOURCE_DIR}/launch.sh --no-build --gait no_such_gait.json)
+set_tests_properties(common.launch_rejects_a_missing_gait_file PROPERTIES LABELS common
+                     PASS_REGULAR_EXPRESSION "launch.sh: --gait: no such file 'no_such_gait.json'")
 
 add_test(NAME common.logger_records_and_logplayer_replays COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_log_replay.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(common.logger_records_and_logplayer_replays PROPERTIES LABELS common TIMEOUT 60)

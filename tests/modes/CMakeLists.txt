@@ -5,6 +5,10 @@ add_executable(test_modes_units test_modes_units.cpp)
 target_link_libraries(test_modes_units PRIVATE fg::modes GTest::gtest_main)
 gtest_discover_tests(test_modes_units PROPERTIES LABELS modes DISCOVERY_TIMEOUT 60)
 
+add_executable(test_gait_config test_gait_config.cpp)
+target_link_libraries(test_gait_config PRIVATE fg::modes_config GTest::gtest_main)
+gtest_discover_tests(test_gait_config PROPERTIES LABELS modes DISCOVERY_TIMEOUT 60)
+
 if(TARGET fg_modes_sim)
   add_executable(test_modes_sim test_modes_sim.cpp)
   target_link_libraries(test_modes_sim PRIVATE fg::modes_sim GTest::gtest_main)
@@ -15,4 +19,8 @@ if(TARGET fg_modes_sim)
 
   add_test(NAME modes.mode_characterize.bad_flag COMMAND mode_characterize --object nothing --seed 1)
   set_tests_properties(modes.mode_characterize.bad_flag PROPERTIES LABELS modes WILL_FAIL TRUE)
+  add_test(NAME modes.mode_characterize.bad_gait_file
+           COMMAND mode_characterize --object cube --seed 1 --gait ${CMAKE_CURRENT_BINARY_DIR}/no_such_gait.json)
+  set_tests_properties(modes.mode_characterize.bad_gait_file PROPERTIES LABELS modes
+                       PASS_REGULAR_EXPRESSION "mode_characterize: cannot open config file .*no_such_gait.json")
 endif()

@@ -14,6 +14,8 @@
 #include <CLI/CLI.hpp>
 
 #include "fg/modes/characterize.hpp"
+#include "fg/modes/gait_config_io.hpp"
+#include "fg/modes/model_q_modes.hpp"
 #include "fg/sim/hand_sim.hpp"
 
 namespace {
@@ -55,12 +57,22 @@ int do_main(int argc, char** argv) {
       ->check(CLI::Range(0, 30));
   app.add_flag("--no-noise", no_noise, "pose estimate = truth with latency only (no noise)");
   app.add_flag("-v,--verbose", verbose, "print every step and the executor's decisions");
+  std::string gait_file;
+  app.add_option("--gait", gait_file, "JSON file of gait parameters (keys: GaitConfig field names) over the object's");
   CLI11_PARSE(app, argc, argv);
   o.max_latency_frames = o.min_latency_frames;
   if (out.empty()) out = "runs/mode_characterize-" + o.object + "-s" + std::to_string(o.seed);
   if (!fg::sim::is_object_name(o.object)) {
     std::fprintf(stderr, "mode_characterize: unknown object '%s'\n", o.object.c_str());
     return 2;
+  }
+  if (!gait_file.empty()) {
+    try {
+      o.gait = fg::modes::load_gait_overrides(gait_file, fg::modes::gait_for(o.object));
+    } catch (const fg::ConfigError& e) {
+      std::fprintf(stderr, "mode_characterize: %s\n", e.what());
+      return 2;
+    }
   }
   o.noise = !no_noise;
   o.trace = verbose;
@@ -83,8 +95,9 @@ int do_main(int argc, char** argv) {
     rc.noise_enabled = o.noise;
     if (o.min_latency_frames > 0) rc.noise.min_latency_frames = rc.noise.max_latency_frames = o.min_latency_frames;
     r.pose_source = fg::modes::SimRig(rc).pose_source();
-    std::printf("object=%s seed=%llu suite=%s pose_source: %s\n", o.object.c_str(),
-                static_cast<unsigned long long>(o.seed), suite.c_str(), r.pose_source.c_str());
+    std::printf("object=%s seed=%llu suite=%s%s%s pose_source: %s\n", o.object.c_str(),
+                static_cast<unsigned long long>(o.seed), suite.c_str(), gait_file.empty() ? "" : " gait=",
+                gait_file.c_str(), r.pose_source.c_str());
     if (suite == "characterize" || suite == "steps") fg::modes::run_steps_suite(o, &r);
     if (suite == "characterize" || suite == "fig7") fg::modes::run_fig7_suite(o, &r);
     if (suite == "acceptance") fg::modes::run_acceptance_suite(o, &r);

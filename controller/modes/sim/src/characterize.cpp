@@ -48,6 +48,7 @@ class Session {
       rc.noise.max_latency_frames = std::max(o.min_latency_frames, o.max_latency_frames);
     }
     rc.variation = v;
+    rc.gait = o.gait;
     rig_ = std::make_unique<SimRig>(rc);
     om_ = rig_->object_model();
     ex_ = std::make_unique<ModelQExecutor>(om_, rig_->gait_config());
@@ -317,7 +318,7 @@ void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
   double rho_axis[3] = {0.5, 0.5, 0.5};
   for (int ai = 0; ai < 3; ++ai) {
     say(o, std::string("fig7: start orientation perturbed about ") + axes[ai] +
-               (gait_for(o.object).grasp_pair_first ? " (placed on the stand; 1-2 take it)"
+               ((o.gait ? *o.gait : gait_for(o.object)).grasp_pair_first ? " (placed on the stand; 1-2 take it)"
                                                    : " (placed on the stand; 3-4 take, transfer to 1-2)"));
     std::vector<std::pair<double, bool>> outcome;
     for (int k = 0; k < n; ++k) {

@@ -91,7 +91,7 @@ ObjectModel SimRig::object_model() const {
   return om;
 }
 
-GaitConfig SimRig::gait_config() const { return gait_for(config_.object); }
+GaitConfig SimRig::gait_config() const { return config_.gait ? *config_.gait : gait_for(config_.object); }
 
 fg::sim::Pose SimRig::canonical_start() const {
   const ObjectModel om = object_model();

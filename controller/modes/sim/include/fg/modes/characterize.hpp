@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,7 @@ struct CharacterizeOptions {
   // (1-2). The stack's tracker publishes 35 ms after capture: its estimates reach the controller 3 frames
   // late, which mode_characterize uses by default.
   int min_latency_frames = 0, max_latency_frames = 0;
+  std::optional<GaitConfig> gait;  // gait parameters of every run (unset: gait_for(object))
 };
 
 struct CharacterizeResult {

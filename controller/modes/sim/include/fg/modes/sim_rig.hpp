@@ -11,6 +11,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -49,6 +50,7 @@ struct RigConfig {
   double control_hz = 60.0;
   double status_hz = 200.0;
   double pedestal_delay_s = 0.9;  // support lowered this long after the grasp starts
+  std::optional<GaitConfig> gait;  // gait parameters (unset: gait_for(object))
 };
 
 // What the observer sees each control tick (truth is for scoring only).
@@ -72,7 +74,7 @@ class SimRig {
   // Start pose used by the canonical grasp: the cube a little below the pinch height (3-4 take it first
   // and lift it); other objects at their scene's placement (centre of mass just under the pinch axle).
   fg::sim::Pose canonical_start() const;
-  // Gait parameters that suit the object (first pair to grasp, default axle heights from its placement).
+  // Gait parameters: RigConfig::gait when set, else those that suit the object (gait_for).
   GaitConfig gait_config() const;
 
   // Back to an open hand with the object at `start` on the support.
