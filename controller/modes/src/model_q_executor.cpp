@@ -456,6 +456,7 @@ void ModelQExecutor::plan_close_pair(double current) {
     const bool loaded = motors_.current[kPair] > 0.5 * current;
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
     if (still && loaded && elapsed >= 0.25) {
+      if (current < cfg_.pair_current) pair_light_contact_ = motors_.position[kPair];
       if (from_fingers && have_pose()) {
         // The pinch drags the object up as the distal links curl: learn by how much.
         const int k = current < cfg_.pair_current ? 1 : 0;
@@ -768,6 +769,17 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     swing_rho_ = rho;
     return Eigen::Vector2d(-rho * std::sin(aa), axle_light_z_ - rho * std::cos(aa) - pinch_drag_[1]);
   };
+  if (cfg_.pair_preapproach > 0.0 && pair_light_contact_ > 0.0) {
+    // 1-2 come to just short of where their last light pinch stopped while 3-4 place the object: the
+    // light pinch after the placement then has only that gap to close.
+    Phase pre;
+    pre.name = "roll: 1-2 approach";
+    pre.enter = [this] {
+      set_pair(pair_light_contact_ - cfg_.pair_preapproach, cfg_.pair_swing_current, cfg_.pair_speed);
+    };
+    pre.tick = [] { return true; };
+    phases_.push_back(std::move(pre));
+  }
   plan_servo(aim, "roll: place off the axle", cfg_.servo_tol, false, false, cfg_.roll_servo_gain_y);
   plan_close_pair(cfg_.pair_swing_current);
   Phase mark;

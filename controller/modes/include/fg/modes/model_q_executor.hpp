@@ -60,6 +60,8 @@ struct GaitConfig {
   double square_accept = 0.21;       // rad left at the timeout that is still safe to let go with
   double pair_speed = 3.0;
   double pair_open_s = 0.35;         // time for the opened fingers to clear the object
+  double pair_preapproach = 0.15;    // rad of spool short of the last light pinch's stop: 1-2 wait there
+                                     // while 3-4 place the object for a swing (0: they wait open)
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
@@ -340,6 +342,7 @@ class ModelQExecutor : public ModeExecutor {
   double repinch_z0_ = 0.0;
   double pinch_drag_[2] = {0.0, 0.0};  // learned lift of a full [0] / light [1] pinch from 3-4's hold, m
   double pinch_z0_ = 0.0;
+  double pair_light_contact_ = 0.0;  // spool position where the last light 1-2 pinch stopped (0: none yet)
   int64_t regrasps_ = 0;
   int64_t swings_ = 0;
   InputRejects rejects_;
