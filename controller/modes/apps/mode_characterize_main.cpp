@@ -4,6 +4,8 @@
 // every displacement from simulator truth, reproduces the paper's regrasp characterization (Fig. 7) and
 // estimates rho. Writes steps.csv, fig7.csv, steps.png and fig7.png into --out; prints a table and ends
 // with `yaw_deg=X roll_deg=Y ytrans_mm=Z ztrans_mm=W drops=N rho_est=R`.
+// The table's "tilt" is the mean tilt from square after the steps (simulator truth; see
+// tilt_from_square), a plainer figure of off-axis drift than the twist decomposition's "off-axis".
 // Exit codes: 0 measured, 1 a drop or a failed step, 2 bad flags, 3 no model / output error.
 #include <cmath>
 #include <cstdio>
@@ -24,14 +26,14 @@ constexpr double kDeg = M_PI / 180.0;
 
 void print_table(const std::vector<fg::modes::ModeSummary>& rows, const char* title) {
   std::printf("\n%s\n", title);
-  std::printf("%-16s %4s %5s %10s %9s %10s %12s %8s\n", "step", "n", "fail", "mean", "spread", "mean|err|",
-              "off-axis", "time_s");
+  std::printf("%-16s %4s %5s %10s %9s %10s %12s %8s %8s\n", "step", "n", "fail", "mean", "spread", "mean|err|",
+              "off-axis", "time_s", "tilt");
   for (const auto& s : rows) {
     const bool rot = s.mode == fg::modes::Mode::kRotZ || s.mode == fg::modes::Mode::kRotX;
     const double k = rot ? 1.0 / kDeg : 1e3;
-    std::printf("%-16s %4d %5d %8.2f%s %7.2f%s %8.2f%s %8.2f%s %8.2f\n", s.label.c_str(), s.n, s.failures, s.mean * k,
-                rot ? "d" : "mm", s.stddev * k, rot ? "d" : "mm", s.mean_abs_error * k, rot ? "d" : "mm",
-                s.coupling * k, rot ? "deg" : "mm ", s.mean_duration);
+    std::printf("%-16s %4d %5d %8.2f%s %7.2f%s %8.2f%s %8.2f%s %8.2f %6.1fd\n", s.label.c_str(), s.n, s.failures,
+                s.mean * k, rot ? "d" : "mm", s.stddev * k, rot ? "d" : "mm", s.mean_abs_error * k, rot ? "d" : "mm",
+                s.coupling * k, rot ? "deg" : "mm ", s.mean_duration, s.mean_tilt / kDeg);
   }
 }
 

@@ -16,6 +16,25 @@
 
 namespace fg::modes {
 
+Eigen::Vector3d axis_nearest_up(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  int best = 0;
+  for (int c = 1; c < 3; ++c) {
+    if (std::abs(R(2, c)) > std::abs(R(2, best))) best = c;
+  }
+  const Eigen::Vector3d a = R.col(best);
+  return a.z() < 0.0 ? Eigen::Vector3d(-a) : a;
+}
+
+double tilt_from_square(const Eigen::Quaterniond& q) {
+  return std::acos(std::clamp(axis_nearest_up(q).z(), -1.0, 1.0));
+}
+
+Eigen::Vector2d tilt_about_xy(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d up = axis_nearest_up(q);
+  return {std::atan2(-up.y(), up.z()), std::atan2(up.x(), up.z())};
+}
+
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
@@ -102,6 +121,8 @@ class Session {
     if (r.status == Status::kFailed) s.failure = r.failure;
     if (r.status == Status::kRunning) s.failure = "timed out";
     s.regrasps = ex_->regrasps() - g0;
+    s.tilt_after = tilt_from_square(truth_q());
+    s.tilt_xy = tilt_about_xy(truth_q());
     return s;
   }
 
@@ -131,10 +152,11 @@ std::string step_line(const StepRecord& s) {
   char buf[320];
   const bool rot = is_rotation(s.mode);
   const double k = rot ? 1.0 / kDeg : 1e3;
-  std::snprintf(buf, sizeof(buf), "  %-6s asked %7.2f got %7.2f %s  twist(%.1f %.1f %.1f) deg  dpos(%.1f %.1f %.1f) mm  %.2f s%s%s",
+  std::snprintf(buf, sizeof(buf),
+                "  %-6s asked %7.2f got %7.2f %s  twist(%.1f %.1f %.1f) deg  dpos(%.1f %.1f %.1f) mm  tilt %.1f deg (x %.1f y %.1f)  %.2f s%s%s",
                 mode_name(s.mode), s.requested * k, s.achieved * k, rot ? "deg" : "mm ", s.twist.x() / kDeg,
                 s.twist.y() / kDeg, s.twist.z() / kDeg, s.dpos.x() * 1e3, s.dpos.y() * 1e3, s.dpos.z() * 1e3,
-                s.duration, s.ok ? "" : "  FAILED: ", s.ok ? "" : s.failure.c_str());
+                s.tilt_after / kDeg, s.tilt_xy.x() / kDeg, s.tilt_xy.y() / kDeg, s.duration, s.ok ? "" : "  FAILED: ", s.ok ? "" : s.failure.c_str());
   return buf;
 }
 
@@ -512,6 +534,7 @@ std::vector<ModeSummary> summarize(const std::vector<StepRecord>& steps, const s
     s.mean_abs_error = (s.mean_abs_error * k + std::abs(st.achieved - st.requested)) / (k + 1);
     s.coupling = (s.coupling * k + off.norm()) / (k + 1);
     s.mean_duration = (s.mean_duration * k + st.duration) / (k + 1);
+    s.mean_tilt = (s.mean_tilt * k + st.tilt_after) / (k + 1);
     s.stddev += st.achieved * st.achieved;  // second moment for now
     ++s.n;
   }
@@ -528,7 +551,7 @@ bool write_steps_csv(const std::string& path, const std::vector<StepRecord>& ste
     return false;
   }
   f << "suite,object,seed,run,index,mode,requested,achieved,unit,twist_x_deg,twist_y_deg,twist_z_deg,dx_mm,dy_mm,dz_mm,"
-       "duration_s,ok,dropped,regrasps,failure\n";
+       "duration_s,ok,dropped,regrasps,failure,tilt_deg,tilt_x_deg,tilt_y_deg\n";
   for (const auto& s : steps) {
     const bool rot = is_rotation(s.mode);
     const double k = rot ? 1.0 / kDeg : 1e3;
@@ -538,7 +561,8 @@ bool write_steps_csv(const std::string& path, const std::vector<StepRecord>& ste
       << s.requested * k << ',' << s.achieved * k << ',' << (rot ? "deg" : "mm") << ',' << s.twist.x() / kDeg << ','
       << s.twist.y() / kDeg << ',' << s.twist.z() / kDeg << ',' << s.dpos.x() * 1e3 << ',' << s.dpos.y() * 1e3 << ','
       << s.dpos.z() * 1e3 << ',' << s.duration << ',' << (s.ok ? 1 : 0) << ',' << (s.dropped ? 1 : 0) << ','
-      << s.regrasps << ',' << fail << '\n';
+      << s.regrasps << ',' << fail << ',' << s.tilt_after / kDeg << ',' << s.tilt_xy.x() / kDeg << ','
+      << s.tilt_xy.y() / kDeg << '\n';
   }
   return static_cast<bool>(f);
 }

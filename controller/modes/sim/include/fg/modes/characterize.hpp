@@ -22,6 +22,13 @@
 namespace fg::modes {
 
 // One executed modal step, measured from simulator truth.
+// How far an object is from sitting square (the cube's figure): the object axis (either sign) nearest
+// to hand z as a hand-frame unit vector with z > 0; its angle from hand z; that tilt split into the
+// rotations about hand x and hand y that carry hand z onto it.
+Eigen::Vector3d axis_nearest_up(const Eigen::Quaterniond& q);
+double tilt_from_square(const Eigen::Quaterniond& q);
+Eigen::Vector2d tilt_about_xy(const Eigen::Quaterniond& q);
+
 struct StepRecord {
   std::string suite;
   std::string object;
@@ -38,6 +45,9 @@ struct StepRecord {
   bool dropped = false;
   std::string failure;
   int64_t regrasps = 0;              // regrasps during this step
+  double tilt_after = 0.0;           // rad: after the step, the angle between hand z and the object's
+                                     // nearest axis (how far it is from sitting square; the cube's figure)
+  Eigen::Vector2d tilt_xy = Eigen::Vector2d::Zero();  // rad: that tilt about hand x and hand y
 };
 
 struct Fig7Record {
@@ -62,6 +72,7 @@ struct ModeSummary {
   double coupling = 0.0;             // mean |off-axis rotation| (rad) for rotations, mean |off-axis
                                      // translation| (m) for translations
   double mean_duration = 0.0;        // s
+  double mean_tilt = 0.0;            // rad: mean tilt from square after the step (tilt_from_square)
 };
 
 struct CharacterizeOptions {
