@@ -988,7 +988,8 @@ bool ModelQExecutor::plan_roll_correction(double rem) {
   // 3-4 close on the hanging cube and turn it square by their difference while 1-2 keep their full
   // pinch, then let go with the difference kept: about 1.5 s, where a settle (1-2 open, place under
   // the axle, re-pinch) takes 3.5-4.5 s. Only squaring holds this way: a turn away from a square
-  // (tried, to 15 deg) springs back as 3-4 let go, because the pinch pads are nearly free in torsion.
+  // (tried, to 15 deg) springs back as 3-4 let go (1-2's pads stick and their compliant fingers wind up;
+  // with 1-2 loosened for the turn the centre of mass walks sideways instead: controller/modes/README.md).
   plan_close_fingers(cfg_.finger_squeeze, cfg_.roll_correct_approach_speed);
   plan_square_in_grip(cfg_.roll_correct_square_tol, cfg_.roll_correct_square_gain, false);
   plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
