@@ -43,7 +43,7 @@ endif()
 
 # The LCM side: truth conversion and the per-frame node (library), and the thin process main.
 if(TARGET fg::common AND TARGET fg::lcmtypes)
-  add_library(fg_tracker_node STATIC src/truth_input.cpp src/tracker_node.cpp)
+  add_library(fg_tracker_node STATIC src/truth_input.cpp src/tracker_node.cpp src/sample_writer.cpp)
   target_include_directories(fg_tracker_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(fg_tracker_node PUBLIC fg_tracker fg::common fg::lcmtypes)
   add_executable(tracker_sim apps/tracker_sim_main.cpp)

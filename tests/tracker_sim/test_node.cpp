@@ -7,8 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <string>
 
 namespace fg::tracker_sim {
 namespace {
@@ -109,6 +113,46 @@ TEST(TrackerNode, RejectsAndCountsBadTruth) {
   EXPECT_EQ(real->utime, 1700000000000000 + 35000);
   EXPECT_FALSE(dut.on_frame(1700000000016667, &sim_time_truth, 80.0, false).has_value());  // received 80 ms ago
   EXPECT_EQ(dut.counts().truth_stale, 3);
+}
+
+// Sample PNG frames are rendered and written on the writer's own thread: on_frame only hands the scene
+// over. Every offered sample that is not skipped (one still being written) ends up as a file, also the
+// last one, once flushed; a sample that cannot be written is counted with its reason.
+TEST(TrackerNode, SampleFramesAreWrittenOffTheFramePath) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const ScriptedMotion motion(2, cube.bounding_radius());
+  NodeConfig cfg = config_for(motion);
+  cfg.frames_dir = ::testing::TempDir() + "fg_samples_" + std::to_string(::getpid());
+  cfg.frame_every = 10;
+  std::filesystem::remove_all(cfg.frames_dir);
+  {
+    TrackerNode dut(cube, cfg);
+    for (int k = 0; k < 60; ++k) {
+      const int64_t t = k * 1000000 / 60;
+      const fglcm::sim_truth_t truth = truth_message(motion.at(k), "cube", t, k);
+      ASSERT_TRUE(dut.on_frame(t, &truth, 0.0, /*lockstep=*/true).has_value()) << dut.last_error();
+    }
+    dut.flush_samples();
+    const NodeCounts& c = dut.counts();
+    EXPECT_EQ(c.frames_written + c.samples_skipped, 6);  // frames 0, 10, ..., 50
+    EXPECT_GE(c.frames_written, 1);
+    EXPECT_EQ(c.samples_failed, 0);
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(cfg.frames_dir)) {
+      EXPECT_GT(std::filesystem::file_size(e.path()), 1000u) << e.path();
+      ++files;
+    }
+    EXPECT_EQ(files, c.frames_written);
+    EXPECT_TRUE(std::filesystem::exists(cfg.frames_dir + "/frame_000000.png"));
+    // The folder goes away under the writer: the next sample fails, is counted and says why.
+    std::filesystem::remove_all(cfg.frames_dir);
+    const fglcm::sim_truth_t truth = truth_message(motion.at(60), "cube", 1000000, 60);
+    ASSERT_TRUE(dut.on_frame(1000000, &truth, 0.0, true).has_value());
+    dut.flush_samples();
+    EXPECT_EQ(dut.counts().samples_failed, 1);
+    EXPECT_NE(dut.sample_error().find("frame_000060.png"), std::string::npos) << dut.sample_error();
+  }
+  std::filesystem::remove_all(cfg.frames_dir);
 }
 
 }  // namespace

@@ -226,6 +226,11 @@ int do_main(int argc, char** argv) {
     ticks->done();
   }
   while (pipeline.in_flight() > 0) finish();
+  node->flush_samples();
+  if (node->counts().samples_failed > 0) {
+    FG_LOG_WARN("%lld sample frame(s) could not be written; last: %s",
+                static_cast<long long>(node->counts().samples_failed), node->sample_error().c_str());
+  }
   const std::string reason = ticks->stop_reason();
   ticks->leave();
   const auto& c = node->counts();
@@ -235,11 +240,12 @@ int do_main(int argc, char** argv) {
                 max_in_flight, blocked_s, c.frames > 0 ? 1e3 * blocked_s / static_cast<double>(c.frames) : 0.0);
   }
   FG_LOG_INFO("stopped (%s): frames=%lld cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld png=%lld "
-              "score: tracked=%lld mean_mm=%.2f mean_deg=%.2f max_mm=%.2f max_deg=%.2f",
+              "png_skipped=%lld png_failed=%lld score: tracked=%lld mean_mm=%.2f mean_deg=%.2f max_mm=%.2f max_deg=%.2f",
               reason.empty() ? "signal" : reason.c_str(), static_cast<long long>(c.frames),
               cpu_n > 0 ? cpu_sum / cpu_n : 0.0, static_cast<long long>(c.truth_stale),
               static_cast<long long>(c.truth_rejected + truth_sub.rejected()), static_cast<long long>(c.lost_frames),
-              static_cast<long long>(c.frames_written), static_cast<long long>(c.scored),
+              static_cast<long long>(c.frames_written), static_cast<long long>(c.samples_skipped),
+              static_cast<long long>(c.samples_failed), static_cast<long long>(c.scored),
               c.scored > 0 ? c.sum_err_mm / c.scored : 0.0, c.scored > 0 ? c.sum_err_deg / c.scored : 0.0,
               c.max_err_mm, c.max_err_deg);
   health.publish_now(ticks->now_utime());

@@ -1,6 +1,8 @@
 // tracker_sim's per-frame logic (see tracker_node.hpp).
 #include "fg/tracker_sim/tracker_node.hpp"
 
+#include "fg/tracker_sim/sample_writer.hpp"
+
 #include "fg/tracker_sim/truth_input.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -34,8 +36,7 @@ TrackerNode::TrackerNode(ObjectMesh mesh, NodeConfig cfg)
     : cfg_(std::move(cfg)),
       camera_(mesh, cfg_.camera, camera_pose_in_hand(cfg_.placement), cfg_.seed),
       preview_camera_(mesh, preview_config(cfg_.camera), camera_.T_H_C(), cfg_.seed + 1),
-      sample_camera_(mesh, cfg_.camera, camera_.T_H_C(), cfg_.seed + 2),
-      tracker_(std::move(mesh), camera_.intrinsics(), camera_.T_H_C(), cfg_.tracker) {
+      tracker_(mesh, camera_.intrinsics(), camera_.T_H_C(), cfg_.tracker) {
   if (!(cfg_.latency_ms >= 0 && cfg_.latency_ms < 1000)) throw std::invalid_argument("latency must be 0..1000 ms");
   if (cfg_.frame_every < 1) throw std::invalid_argument("frame_every must be >= 1");
   if (cfg_.prior_pose_H) {
@@ -43,7 +44,29 @@ TrackerNode::TrackerNode(ObjectMesh mesh, NodeConfig cfg)
   } else {
     tracker_.initialize_search(cfg_.prior_position_H);
   }
-  if (!cfg_.frames_dir.empty()) std::filesystem::create_directories(cfg_.frames_dir);
+  if (!cfg_.frames_dir.empty()) {
+    std::filesystem::create_directories(cfg_.frames_dir);
+    // Whole frames from a camera of their own (the tracker's frame holds only its read-out region).
+    samples_ = std::make_unique<SampleWriter>(SyntheticD415(std::move(mesh), cfg_.camera, camera_.T_H_C(), cfg_.seed + 2),
+                                              0.30, 0.60);
+  }
+}
+
+TrackerNode::~TrackerNode() = default;
+
+void TrackerNode::flush_samples() {
+  if (!samples_) return;
+  samples_->flush();
+  update_sample_counts();
+}
+
+std::string TrackerNode::sample_error() const { return samples_ ? samples_->last_error() : std::string(); }
+
+void TrackerNode::update_sample_counts() {
+  if (!samples_) return;
+  counts_.frames_written = samples_->written();
+  counts_.samples_skipped = samples_->skipped();
+  counts_.samples_failed = samples_->failed();
 }
 
 std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, const fglcm::sim_truth_t* truth,
@@ -109,19 +132,12 @@ std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, con
     counts_.max_err_deg = std::max(counts_.max_err_deg, e_deg);
   }
 
-  if (!cfg_.frames_dir.empty() && counts_.frames % cfg_.frame_every == 0) {
-    // A whole frame from a second camera instance (the tracker's own frame holds only its read-out region).
-    RgbdFrame full;
-    sample_camera_.capture(conv->scene, sample_camera_.intrinsics().full(), full);
+  if (samples_ && counts_.frames % cfg_.frame_every == 0) {
     char name[64];
     std::snprintf(name, sizeof(name), "/frame_%06lld.png", static_cast<long long>(counts_.frames));
-    try {
-      write_frame_png(cfg_.frames_dir + name, full, 0.30, 0.60);
-      ++counts_.frames_written;
-    } catch (const std::exception& e) {
-      last_error_ = e.what();
-    }
+    samples_->offer(conv->scene, cfg_.frames_dir + name);  // rendered and written on the writer's thread
   }
+  update_sample_counts();
   ++counts_.frames;
   return pose;
 }

@@ -17,6 +17,8 @@
 
 namespace fg::tracker_sim {
 
+class SampleWriter;
+
 struct NodeConfig {
   std::string object = "cube";
   CameraPlacement placement;
@@ -37,7 +39,9 @@ struct NodeCounts {
   int64_t truth_stale = 0;       // ticks without fresh truth
   int64_t lost_frames = 0;       // frames published in LOST or REINIT
   int64_t skipped_geoms = 0;     // geoms of unsupported types left out of the render
-  int64_t frames_written = 0;
+  int64_t frames_written = 0;    // sample PNG frames written (off the frame path: see SampleWriter)
+  int64_t samples_skipped = 0;   // sample frames not taken because the previous one was still being written
+  int64_t samples_failed = 0;    // sample frames that could not be written
   // Scoring against the truth that was rendered (never used by the estimate): frames in TRACKING.
   int64_t scored = 0;
   double sum_err_mm = 0;
@@ -50,6 +54,11 @@ class TrackerNode {
  public:
   // Throws std::runtime_error / std::invalid_argument on an unusable mesh or configuration.
   TrackerNode(ObjectMesh mesh, NodeConfig cfg);
+  ~TrackerNode();
+  // Waits for the sample frame being written, if any, and updates counts() (call before the final report).
+  void flush_samples();
+  // The last sample frame that could not be written, and why (empty: none).
+  std::string sample_error() const;
 
   // One camera frame at stack time now_utime. truth: the newest accepted truth (nullptr if none), received
   // truth_age_ms ago. sim_truth_t.utime is simulated time: in lockstep that is the stack time and the capture
@@ -70,7 +79,7 @@ class TrackerNode {
   NodeConfig cfg_;
   SyntheticD415 camera_;
   SyntheticD415 preview_camera_;
-  SyntheticD415 sample_camera_;
+  std::unique_ptr<SampleWriter> samples_;  // sample PNG frames when frames_dir is set
   PoseTracker tracker_;
   RgbdFrame frame_;
   NodeCounts counts_;
@@ -80,6 +89,7 @@ class TrackerNode {
   int64_t last_truth_step_ = -1;
   int64_t last_capture_utime_ = 0;
   double last_cpu_ms_ = 0;
+  void update_sample_counts();
 };
 
 }  // namespace fg::tracker_sim
