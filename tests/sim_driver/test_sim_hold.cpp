@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include "fg/sim/grasp.hpp"
 #include "fg/sim/hand_sim.hpp"
@@ -71,6 +72,33 @@ TEST(Hold, OpenHandDropsTheObjectOnceTheStandIsLowered) {
   EXPECT_TRUE(sim.dropped());
   EXPECT_TRUE(sim.object_state().dropped);
   EXPECT_EQ(sim.object_hand_contacts(), 0);
+}
+
+// The stand is a mocap body: after the placement it may only go down, straight down, so it supports the
+// object by contact and never pushes it (the object moves only through contact physics).
+TEST(Hold, TheStandOnlyEverMovesStraightDown) {
+  SimConfig c;
+  c.object = "cube";
+  c.models_dir = FG_SIM_TEST_MODELS_DIR;
+  HandSim sim(c);
+  const mjModel* m = sim.model();
+  const int body = mj_name2id(m, mjOBJ_BODY, "pedestal");
+  ASSERT_GE(body, 0);
+  const int id = m->body_mocapid[body];
+  ASSERT_GE(id, 0);
+  const mjtNum* p = sim.data()->mocap_pos + 3 * id;
+  const double x0 = p[0], y0 = p[1], z0 = p[2];
+  double z = z0;
+  sim.schedule_pedestal_retraction(0.3);
+  for (int k = 0; k < 2000; ++k) {  // 2 s: waiting, then the whole retraction
+    sim.step_for(0.001);
+    ASSERT_EQ(p[0], x0);
+    ASSERT_EQ(p[1], y0);
+    ASSERT_LE(p[2], z) << "the stand rose at step " << k;
+    z = p[2];
+  }
+  EXPECT_NEAR(z, z0 - c.pedestal_retract_distance, 1e-9);  // it did go all the way down
+  EXPECT_TRUE(sim.pedestal_clear());
 }
 
 }  // namespace
