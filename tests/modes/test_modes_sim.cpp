@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "fg/modes/characterize.hpp"
 #include "fg/modes/model_q_modes.hpp"
 #include "fg/modes/sim_rig.hpp"
 
@@ -40,27 +39,6 @@ void grasp(Trial& r) {
   const StepResult g = r.rig->grasp(*r.ex);
   ASSERT_EQ(g.status, Status::kDone) << g.failure;
   ASSERT_FALSE(r.rig->sim().dropped());
-}
-
-TEST(Characterize, TiltFromSquare) {
-  using Eigen::AngleAxisd;
-  using Eigen::Vector3d;
-  EXPECT_NEAR(tilt_from_square(Eigen::Quaterniond::Identity()), 0.0, 1e-12);
-  // Any multiple of 90 deg about any axis sits square; a yaw changes nothing.
-  EXPECT_NEAR(tilt_from_square(Eigen::Quaterniond(AngleAxisd(M_PI / 2, Vector3d::UnitX()))), 0.0, 1e-9);
-  EXPECT_NEAR(tilt_from_square(Eigen::Quaterniond(AngleAxisd(0.7, Vector3d::UnitZ()))), 0.0, 1e-9);
-  const Eigen::Quaterniond pitch(AngleAxisd(10 * kDeg, Vector3d::UnitY()));
-  EXPECT_NEAR(tilt_from_square(pitch), 10 * kDeg, 1e-9);
-  EXPECT_NEAR(tilt_about_xy(pitch).x(), 0.0, 1e-9);
-  EXPECT_NEAR(tilt_about_xy(pitch).y(), 10 * kDeg, 1e-9);
-  const Eigen::Quaterniond roll(AngleAxisd(-95 * kDeg, Vector3d::UnitX()));
-  EXPECT_NEAR(tilt_from_square(roll), 5 * kDeg, 1e-9);
-  EXPECT_NEAR(std::abs(tilt_about_xy(roll).x()), 5 * kDeg, 1e-9);
-  EXPECT_NEAR(tilt_about_xy(roll).y(), 0.0, 1e-9);
-  // A yawed cube tilted 4 deg about hand y.
-  const Eigen::Quaterniond q = Eigen::Quaterniond(AngleAxisd(4 * kDeg, Vector3d::UnitY())) *
-                               Eigen::Quaterniond(AngleAxisd(1.1, Vector3d::UnitZ()));
-  EXPECT_NEAR(tilt_about_xy(q).y(), 4 * kDeg, 1e-9);
 }
 
 TEST(ModesSim, CanonicalGraspSettlesUnderTheAxle) {

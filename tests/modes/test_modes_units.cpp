@@ -71,6 +71,28 @@ TEST(PoseHistory, OrientationMeanIgnoresQuaternionSign) {
   EXPECT_NEAR(twist_angle(h.mean_orientation(2), Eigen::Vector3d::UnitZ()), 0.3, 1e-3);
 }
 
+TEST(Angles, TiltFromSquare) {
+  constexpr double kDeg = M_PI / 180.0;
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  EXPECT_NEAR(tilt_from_square(Eigen::Quaterniond::Identity()), 0.0, 1e-12);
+  // Any multiple of 90 deg about any axis sits square; a yaw changes nothing.
+  EXPECT_NEAR(tilt_from_square(Eigen::Quaterniond(AngleAxisd(M_PI / 2, Vector3d::UnitX()))), 0.0, 1e-9);
+  EXPECT_NEAR(tilt_from_square(Eigen::Quaterniond(AngleAxisd(0.7, Vector3d::UnitZ()))), 0.0, 1e-9);
+  const Eigen::Quaterniond pitch(AngleAxisd(10 * kDeg, Vector3d::UnitY()));
+  EXPECT_NEAR(tilt_from_square(pitch), 10 * kDeg, 1e-9);
+  EXPECT_NEAR(tilt_about_xy(pitch).x(), 0.0, 1e-9);
+  EXPECT_NEAR(tilt_about_xy(pitch).y(), 10 * kDeg, 1e-9);
+  const Eigen::Quaterniond roll(AngleAxisd(-95 * kDeg, Vector3d::UnitX()));
+  EXPECT_NEAR(tilt_from_square(roll), 5 * kDeg, 1e-9);
+  EXPECT_NEAR(std::abs(tilt_about_xy(roll).x()), 5 * kDeg, 1e-9);
+  EXPECT_NEAR(tilt_about_xy(roll).y(), 0.0, 1e-9);
+  // A yawed cube tilted 4 deg about hand y.
+  const Eigen::Quaterniond q = Eigen::Quaterniond(AngleAxisd(4 * kDeg, Vector3d::UnitY())) *
+                               Eigen::Quaterniond(AngleAxisd(1.1, Vector3d::UnitZ()));
+  EXPECT_NEAR(tilt_about_xy(q).y(), 4 * kDeg, 1e-9);
+}
+
 TEST(Angles, TwistAndWrap) {
   const Eigen::Quaterniond rz(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
   const Eigen::Quaterniond rx(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitX()));

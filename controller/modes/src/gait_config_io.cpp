@@ -6,6 +6,10 @@
 
 namespace fg::modes {
 
+// A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
+// then update this number. The round-trip test checks that every bound key lands in its own field.
+static_assert(sizeof(GaitConfig) == 768, "GaitConfig changed: bind the new field in bind_gait()");
+
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
   b.add("pair_close_goal", &g->pair_close_goal, "");

@@ -244,15 +244,11 @@ StepResult ModelQExecutor::step(int64_t utime, const PoseEstimate& pose, const M
       if (trace_) {
         const Eigen::Vector3d c = have_pose() ? com() : Eigen::Vector3d::Zero();
         const Eigen::Quaterniond q = have_pose() ? orientation() : Eigen::Quaterniond::Identity();
-        // Tilt of the object's axis nearest to hand z, about hand x and y (0 0: sitting square).
-        const Eigen::Matrix3d R = q.toRotationMatrix();
-        int up = 0;
-        for (int k = 1; k < 3; ++k) up = std::abs(R(2, k)) > std::abs(R(2, up)) ? k : up;
-        const Eigen::Vector3d a = R(2, up) < 0.0 ? Eigen::Vector3d(-R.col(up)) : Eigen::Vector3d(R.col(up));
+        const Eigen::Vector2d tilt = tilt_about_xy(q);  // 0 0: sitting square
         trace(fmt("end %s after %.2f s (est. com x %.1f y %.1f z %.1f mm, yaw %.1f roll %.1f deg, tilt x %.1f y %.1f deg)",
                   ph.name.c_str(), elapsed, 1e3 * c.x(), 1e3 * c.y(), 1e3 * c.z(),
                   twist_angle(q, Eigen::Vector3d::UnitZ()) * 180 / M_PI, twist_angle(q, Eigen::Vector3d::UnitX()) * 180 / M_PI,
-                  std::atan2(-a.y(), a.z()) * 180 / M_PI, std::atan2(a.x(), a.z()) * 180 / M_PI));
+                  tilt.x() * 180 / M_PI, tilt.y() * 180 / M_PI));
       }
       phases_.pop_front();
       phase_entered_ = false;
@@ -775,13 +771,13 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     swing_rho_ = rho;
     return Eigen::Vector2d(-rho * std::sin(aa), axle_light_z_ - rho * std::cos(aa) - pinch_drag_[1]);
   };
-  if (cfg_.pair_preapproach > 0.0 && pair_light_contact_ > 0.0) {
+  if (cfg_.pair_preapproach > 0.0 && pair_light_contact_) {
     // 1-2 come to just short of where their last light pinch stopped while 3-4 place the object: the
     // light pinch after the placement then has only that gap to close.
     Phase pre;
     pre.name = "roll: 1-2 approach";
     pre.enter = [this] {
-      set_pair(pair_light_contact_ - cfg_.pair_preapproach, cfg_.pair_swing_current, cfg_.pair_speed);
+      set_pair(*pair_light_contact_ - cfg_.pair_preapproach, cfg_.pair_swing_current, cfg_.pair_speed);
     };
     pre.tick = [] { return true; };
     phases_.push_back(std::move(pre));

@@ -90,6 +90,25 @@ double twist_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis) {
   return wrap_pi(2.0 * std::atan2(p, q.w()));
 }
 
+Eigen::Vector3d axis_nearest_up(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  int best = 0;
+  for (int c = 1; c < 3; ++c) {
+    if (std::abs(R(2, c)) > std::abs(R(2, best))) best = c;
+  }
+  const Eigen::Vector3d a = R.col(best);
+  return a.z() < 0.0 ? Eigen::Vector3d(-a) : a;
+}
+
+double tilt_from_square(const Eigen::Quaterniond& q) {
+  return std::acos(std::clamp(axis_nearest_up(q).z(), -1.0, 1.0));
+}
+
+Eigen::Vector2d tilt_about_xy(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d up = axis_nearest_up(q);
+  return {std::atan2(-up.y(), up.z()), std::atan2(up.x(), up.z())};
+}
+
 double wrap_pi(double a) {
   a = std::fmod(a + M_PI, 2.0 * M_PI);
   if (a <= 0.0) a += 2.0 * M_PI;

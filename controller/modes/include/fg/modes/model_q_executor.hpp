@@ -26,6 +26,7 @@
 
 #include <deque>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "fg/modes/mode_executor.hpp"
@@ -342,7 +343,7 @@ class ModelQExecutor : public ModeExecutor {
   double repinch_z0_ = 0.0;
   double pinch_drag_[2] = {0.0, 0.0};  // learned lift of a full [0] / light [1] pinch from 3-4's hold, m
   double pinch_z0_ = 0.0;
-  double pair_light_contact_ = 0.0;  // spool position where the last light 1-2 pinch stopped (0: none yet)
+  std::optional<double> pair_light_contact_;  // spool position where the last light 1-2 pinch stopped
   int64_t regrasps_ = 0;
   int64_t swings_ = 0;
   InputRejects rejects_;

@@ -51,6 +51,12 @@ class PoseHistory {
 // Signed angle (rad, in (-pi, pi]) of the twist of rotation q about the unit axis a (swing-twist
 // decomposition): for q = Rz(a) the twist about z is a.
 double twist_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis);
+// How far an object is from sitting square: the object axis (either sign) nearest to hand z, as a
+// hand-frame unit vector with z >= 0; its angle from hand z; and that tilt split into the rotations
+// about hand x and hand y that carry hand z onto it.
+Eigen::Vector3d axis_nearest_up(const Eigen::Quaterniond& q);
+double tilt_from_square(const Eigen::Quaterniond& q);
+Eigen::Vector2d tilt_about_xy(const Eigen::Quaterniond& q);
 // Wraps an angle to (-pi, pi].
 double wrap_pi(double a);
 // Wraps an angle to (-pi/4, pi/4] (the residual of a cube's yaw w.r.t. a square grasp).

@@ -22,13 +22,6 @@
 namespace fg::modes {
 
 // One executed modal step, measured from simulator truth.
-// How far an object is from sitting square (the cube's figure): the object axis (either sign) nearest
-// to hand z as a hand-frame unit vector with z > 0; its angle from hand z; that tilt split into the
-// rotations about hand x and hand y that carry hand z onto it.
-Eigen::Vector3d axis_nearest_up(const Eigen::Quaterniond& q);
-double tilt_from_square(const Eigen::Quaterniond& q);
-Eigen::Vector2d tilt_about_xy(const Eigen::Quaterniond& q);
-
 struct StepRecord {
   std::string suite;
   std::string object;
