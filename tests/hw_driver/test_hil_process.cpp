@@ -152,9 +152,14 @@ TEST(HilProcess, HwDriverHoldsAndTurnsTheSimulatedCubeThroughThePty) {
     return false;
   };
 
-  Child sim({SIM_DRIVER_BIN, "--lcm-url", url, "--object", "cube", "--clock", "real", "--pedestal_delay", "0.5",
-             "--servo-bus", "pty", "--servo-link", link, "--servo-config", HIL_CONFIG},
-            dir + "/sim_driver.log");
+  // As root the processes run at launch.sh's SCHED_FIFO priorities, as deployed: without them a busy
+  // machine (a compile beside the tests) starved the pty link for 100 ms and hw_driver declared a servo lost.
+  const bool root = ::geteuid() == 0;
+  std::vector<std::string> sim_args{SIM_DRIVER_BIN, "--lcm-url", url, "--object", "cube", "--clock", "real",
+                                    "--pedestal_delay", "0.5", "--servo-bus", "pty", "--servo-link", link,
+                                    "--servo-config", HIL_CONFIG};
+  if (root) sim_args.insert(sim_args.end(), {"--rt_priority", "40"});
+  Child sim(sim_args, dir + "/sim_driver.log");
   ASSERT_TRUE(sim.ok());
   struct stat st {};
   const auto link_deadline = Clock::now() + 20s;
@@ -163,8 +168,10 @@ TEST(HilProcess, HwDriverHoldsAndTurnsTheSimulatedCubeThroughThePty) {
   ASSERT_TRUE(wait_for([&] { return truth.accepted() > 5; }, 10s)) << "no SIM_TRUTH:\n" << sim.log();
   EXPECT_EQ(status.accepted(), 0) << "sim_driver must not publish HAND_STATUS behind the servo bus";
 
-  Child hw({HW_DRIVER_BIN, "--lcm-url", url, "--port", link, "--config", HIL_CONFIG, "--stats-period", "0"},
-           dir + "/hw_driver.log");
+  std::vector<std::string> hw_args{HW_DRIVER_BIN, "--lcm-url", url, "--port", link, "--config", HIL_CONFIG,
+                                   "--stats-period", "0"};
+  if (root) hw_args.insert(hw_args.end(), {"--rt-priority", "20"});
+  Child hw(hw_args, dir + "/hw_driver.log");
   ASSERT_TRUE(hw.ok());
   ASSERT_TRUE(wait_for([&] { return status.accepted() > 20; }, 10s)) << "no HAND_STATUS:\n" << hw.log();
   EXPECT_EQ(status.latest().driver_state, hand_status_t::DRIVER_STARTING);

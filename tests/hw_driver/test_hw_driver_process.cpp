@@ -43,13 +43,19 @@ std::string private_udpm_url() {
 TEST(HwDriverProcess, SpeaksTheHandContractOverLcmThroughThePty) {
   auto plant = std::make_shared<fg::hw_driver::FirstOrderPlant>(4);
   for (std::size_t m = 0; m < 4; ++m) plant->set_position(m, fg::hw_driver::dxl::ticks_to_rad(2048));
-  fg::hw_driver::VirtualServoBus vbus(fg::hw_driver::VirtualBusOptions{}, plant);
+  // As root, the driver and the virtual bus thread run at SCHED_FIFO as deployed (launch.sh): a compile
+  // beside the tests otherwise delays the pty link by tens of ms.
+  const bool root = ::geteuid() == 0;
+  fg::hw_driver::VirtualBusOptions vo;
+  if (root) vo.rt_priority = 20;
+  fg::hw_driver::VirtualServoBus vbus(vo, plant);
   const std::string url = private_udpm_url();
   fg::Bus bus(url);
   fg::SafeSubscriber<fglcm::hand_status_t> status(bus, fg::channels::kHandStatus);
   fg::SafeSubscriber<fglcm::health_t> health(bus, fg::channels::kHealth);
 
   std::vector<std::string> args = {HW_DRIVER_BIN, "--lcm-url", url, "--port", vbus.device_path(), "--stats-period", "0"};
+  if (root) args.insert(args.end(), {"--rt-priority", "20"});
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
