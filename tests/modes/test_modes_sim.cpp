@@ -205,6 +205,30 @@ TEST(ModesSim, TranslationsInYAndZ) {
   EXPECT_FALSE(r.rig->sim().dropped());
 }
 
+// Lowering by a slip down 3-4's pads runs away once their grip is nearly gone, faster than the camera
+// sees it. A descent to 10 mm below the start (z +5, +5, then -5 four times, as mode_characterize asks)
+// dropped the cube on 4 of 10 mode_characterize seeds before the grip floor (here: seed 3 with
+// slip_floor_current = 0). Now lowering stops at the floor, the step ends short, and the cube is held.
+TEST(ModesSim, DeepLoweringStopsAtTheGripFloorWithoutADrop) {
+  int64_t floor_stops = 0;
+  for (uint64_t seed : {1, 2, 3}) {
+    Trial r(seed);
+    grasp(r);
+    const double z0 = r.p().z();
+    for (double dz : {0.005, 0.005, -0.005, -0.005, -0.005, -0.005}) {
+      const StepResult s = r.rig->act(*r.ex, {Mode::kTransZ, dz});
+      ASSERT_FALSE(r.rig->sim().dropped()) << "seed " << seed << " dz " << dz;
+      ASSERT_EQ(s.status, Status::kDone) << "seed " << seed << ": " << s.failure;
+    }
+    EXPECT_LT(r.p().z() - z0, -0.005) << "seed " << seed;  // the acceptance range, at least
+    EXPECT_GT(r.p().z() - z0, -0.011) << "seed " << seed;
+    floor_stops += r.ex->floor_stops();
+    r.rig->idle(*r.ex, 1.0);
+    EXPECT_FALSE(r.rig->sim().dropped()) << "seed " << seed;
+  }
+  EXPECT_GE(floor_stops, 1);  // the floor, not luck, kept it
+}
+
 TEST(ModesSim, BadInputsMidRunAreCountedAndTheGraspHolds) {
   Trial r(11);
   grasp(r);

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 768, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 808, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -61,6 +61,9 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("servo_lower_timeout_s", &g->servo_lower_timeout_s, "");
   b.add("servo_accept", &g->servo_accept, "");
   b.add("slip_fast_current", &g->slip_fast_current, "");
+  b.add("slip_floor_current", &g->slip_floor_current, "");
+  b.add("slip_floor_hold_s", &g->slip_floor_hold_s, "");
+  b.add("slip_floor_progress", &g->slip_floor_progress, "");
   b.add("servo_min_below_contact", &g->servo_min_below_contact, "");
   b.add("axle_z", &g->axle_z, "");
   b.add("axle_z_light", &g->axle_z_light, "");
@@ -77,6 +80,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("swing_radius_min", &g->swing_radius_min, "");
   b.add("swing_lower", &g->swing_lower, "");
   b.add("swing_timeout_s", &g->swing_timeout_s, "");
+  b.add("swing_release_speed", &g->swing_release_speed, "");
   b.add("swing_rest_offset", &g->swing_rest_offset, "");
   b.add("roll_correct", &g->roll_correct, "");
   b.add("roll_correct_tol", &g->roll_correct_tol, "");
@@ -85,6 +89,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("roll_correct_square_tol", &g->roll_correct_square_tol, "");
   b.add("roll_correct_square_gain", &g->roll_correct_square_gain, "");
   b.add("roll_correct_approach_speed", &g->roll_correct_approach_speed, "");
+  b.add("roll_correct_release_speed", &g->roll_correct_release_speed, "");
   b.add("roll_by_fingers", &g->roll_by_fingers, "");
   b.add("finger_roll_squeeze", &g->finger_roll_squeeze, "");
   b.add("finger_roll_recentre", &g->finger_roll_recentre, "");

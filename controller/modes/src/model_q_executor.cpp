@@ -541,7 +541,8 @@ void ModelQExecutor::plan_open_fingers(double speed) {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_release_fingers(double pinch_current, double after_current) {
+void ModelQExecutor::plan_release_fingers(double pinch_current, double after_current, double speed) {
+  if (speed <= 0.0) speed = cfg_.finger_release_speed;
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kPair : GraspState::kOpen;
   auto free_since = std::make_shared<int64_t>(-1);
   Phase ph;
@@ -553,10 +554,10 @@ void ModelQExecutor::plan_release_fingers(double pinch_current, double after_cur
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
     set_pair(cfg_.pair_close_goal, pinch_current, cfg_.pair_speed);
   };
-  ph.tick = [this, free_since, after_current] {
+  ph.tick = [this, free_since, after_current, speed] {
     const bool free = motors_.current[kF3] < cfg_.finger_free_current && motors_.current[kF4] < cfg_.finger_free_current;
     if (*free_since < 0) {
-      servo_s_ -= cfg_.finger_release_speed * dt_;
+      servo_s_ -= speed * dt_;
       set_fingers(servo_s_ + servo_d_, servo_s_ - servo_d_, finger_current(), cfg_.finger_open_speed);
       if (free && servo_s_ < fingers_contact_mean_ - 0.02) {
         *free_since = now_;
@@ -597,6 +598,7 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
   ph.max_s = must_reach ? cfg_.servo_lower_timeout_s + 1.0 : long_timeout ? cfg_.servo_lower_timeout_s : cfg_.servo_timeout_s;
   ph.enter = [this] {
     servo_ok_since_ = -1;
+    servo_floor_since_ = -1;
     servo_start_com_ = com();
     servo_s_ = 0.5 * (cmd_.goal_position[kF3] + cmd_.goal_position[kF4]);
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
@@ -621,6 +623,9 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
     const double grip = 0.5 * (motors_.current[kF3] + motors_.current[kF4]);
     const double down = grip > cfg_.slip_fast_current ? cfg_.servo_rate : cfg_.servo_down_rate;
     double ds = std::clamp(cfg_.servo_gain_z * ez * dt_, -down * dt_, lim);
+    // At the grip floor a slip runs away faster than the camera (50 ms late, 0.2 s velocity window)
+    // can see and catch it: lowering stops there, read from the servos' present current (5 ms).
+    const bool at_floor = grip < cfg_.slip_floor_current;
     if (ez < 0.0) {
       if (vz < -cfg_.slip_catch_speed) {
         if (now_ - last_catch_ > static_cast<int64_t>(cfg_.slip_catch_interval_s * 1e6)) {
@@ -632,6 +637,7 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
       } else if (vz < -cfg_.slip_speed) {
         ds = 0.0;
       }
+      if (at_floor) ds = std::max(ds, 0.0);
     }
     servo_s_ += ds;
     servo_d_ += std::clamp(-gain_y * ey * dt_, -lim, lim);
@@ -647,6 +653,24 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
       return 1e-6 * static_cast<double>(now_ - servo_ok_since_) >= cfg_.servo_hold_s;
     }
     servo_ok_since_ = -1;
+    // Lowering that the floor has held up for a while goes no lower in this grip (a catch after a slip
+    // lifts the grip off the floor and restarts the wait). A translation ends there, short (the step
+    // reports what it got); a placement that must succeed keeps trying until its timeout, then fails
+    // holding.
+    if (at_floor && ez < 0.0) {
+      // Still creeping down at the floor is progress: the wait restarts at each new low.
+      if (servo_floor_since_ < 0 || cm.z() < servo_floor_low_ - cfg_.slip_floor_progress) {
+        servo_floor_since_ = now_;
+        servo_floor_low_ = cm.z();
+      }
+      if (!must_reach && 1e-6 * static_cast<double>(now_ - servo_floor_since_) >= cfg_.slip_floor_hold_s) {
+        if (trace_) trace(fmt("%s: at the grip floor, %.1f mm short: lowering stops", phase_name_.c_str(), -1e3 * ez));
+        ++floor_stops_;
+        return true;
+      }
+    } else {
+      servo_floor_since_ = -1;
+    }
     return false;
   };
   phases_.push_back(std::move(ph));
@@ -792,7 +816,7 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     return true;
   };
   phases_.push_back(std::move(mark));
-  plan_release_fingers(cfg_.pair_release_current, cfg_.pair_swing_current);
+  plan_release_fingers(cfg_.pair_release_current, cfg_.pair_swing_current, cfg_.swing_release_speed);
   {
     // The swing ends when the object rests with its centre of mass under the axle (or at the
     // timeout). Seen once in 20 randomised runs: the object rested 7 mm off the axle 0.5 s into the
@@ -988,7 +1012,7 @@ bool ModelQExecutor::plan_roll_correction(double rem) {
   // with 1-2 loosened for the turn the centre of mass walks sideways instead: controller/modes/README.md).
   plan_close_fingers(cfg_.finger_squeeze, cfg_.roll_correct_approach_speed);
   plan_square_in_grip(cfg_.roll_correct_square_tol, cfg_.roll_correct_square_gain, false);
-  plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+  plan_release_fingers(cfg_.pair_current, cfg_.pair_current, cfg_.roll_correct_release_speed);
   plan_wait_rest("roll: squared", 0.1, 1.0);
   return true;
 }

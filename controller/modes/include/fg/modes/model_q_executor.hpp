@@ -90,7 +90,7 @@ struct GaitConfig {
   // pinch axle): 1-2 then pinch it where 3-4 hold it.
   bool place_before_pinch = true;
   // 3-4 placement servo (integral law on the tendon sum s and half-difference d: g3 = s + d, g4 = s - d).
-  double servo_gain_z = 60.0;            // rad of s per (m of z error * s)
+  double servo_gain_z = 90.0;            // rad of s per (m of z error * s)
   double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
   double roll_servo_gain_y = 65.0;       // the same while placing off the axle for a swing (there 3-4's
                                          // difference also tilts the cube, which moves the aim: at 110
@@ -109,6 +109,12 @@ struct GaitConfig {
   double servo_lower_timeout_s = 8.0;    // a placement that must succeed (may need a slow lowering)
   double servo_accept = 0.0025;          // m: still good enough for it at that timeout
   double slip_fast_current = 0.24;       // A: 3-4 grip this strong is far from slipping
+  // A: mean 3-4 present current below which lowering stops (a slip-controlled descent of the cube to 10
+  // mm below its start ran away at 0.06-0.11 A, within one 0.1 s, and dropped it on 3 of 10 seeds; the
+  // lowerings that held stayed above 0.2 A)
+  double slip_floor_current = 0.13;
+  double slip_floor_hold_s = 1.5;        // s at that floor without a new low: a translation ends there, short
+  double slip_floor_progress = 0.0003;   // m: a new low (on the servo's check mean) at the floor
   double servo_min_below_contact = 0.10;  // s never goes below contact - this (grip kept)
   // Geometry (hand frame), m.
   // The pads sit lower under a light pinch (the distal links curl less): one axle height per pinch.
@@ -129,6 +135,7 @@ struct GaitConfig {
   bool swing_lower = true;               // always swing from swing_radius (lowering by controlled slip
                                          // when needed); false: from the depth it already hangs at
   double swing_timeout_s = 2.5;
+  double swing_release_speed = 0.7;      // rad/s of 3-4's tendon sum as they let the object swing (0: finger_release_speed)
   double swing_rest_offset = 0.003;      // m: a swing is over when the centre of mass rests this close to
                                          // straight under the axle
   // Final correction of a roll whose target is a square (objects with square faces): a landing more
@@ -147,6 +154,7 @@ struct GaitConfig {
   // as well it knocked the cube in yaw (7.3 deg off-axis in 15 deg rolls, was 4.9); here it saves 0.3 s
   // per 90 deg of roll.
   double roll_correct_approach_speed = 2.5;
+  double roll_correct_release_speed = 0.0;  // rad/s of 3-4's release after that squaring (0: finger_release_speed)
   // Roll by 3-4's differential instead of the swing (objects whose centre of mass stays on the pinch
   // axle, a sphere): 1-2 pinch, 3-4 close and stroke their half-difference toward the wanted roll (by
   // feedback on the estimate), 3-4 open; repeated.
@@ -208,6 +216,7 @@ class ModelQExecutor : public ModeExecutor {
   double axle_z(bool light = false) const { return light ? axle_light_z_ : axle_z_; }
   double pinch_drag(bool light) const { return pinch_drag_[light ? 1 : 0]; }
   int64_t swings() const { return swings_; }
+  int64_t floor_stops() const { return floor_stops_; }  // lowerings stopped at the grip floor
   double swing_gain() const { return swing_gain_; }
   const InputRejects& rejects() const { return rejects_; }
   const GaitConfig& config() const { return cfg_; }
@@ -252,7 +261,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_open_fingers(double speed);
   // Coordinated release onto the 1-2 pinch: the 3-4 tendon sum falls, their difference is kept (the
   // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
-  void plan_release_fingers(double pinch_current, double after_current);
+  void plan_release_fingers(double pinch_current, double after_current, double speed = 0.0);
   void plan_palm(std::function<double()> target, const std::string& name);
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol, bool must_reach,
                   bool long_timeout, double gain_y = 0.0);  // gain_y 0: servo_gain_y
@@ -318,6 +327,8 @@ class ModelQExecutor : public ModeExecutor {
   int64_t contact_time_ = 0;
   double servo_s_ = 0.0, servo_d_ = 0.0;
   int64_t servo_ok_since_ = -1;
+  int64_t servo_floor_since_ = -1;
+  double servo_floor_low_ = 0.0;
   int64_t last_catch_ = 0;
   Eigen::Vector2d servo_err_ = Eigen::Vector2d::Zero();
   double fingers_contact_mean_ = 0.0;
@@ -346,6 +357,7 @@ class ModelQExecutor : public ModeExecutor {
   std::optional<double> pair_light_contact_;  // spool position where the last light 1-2 pinch stopped
   int64_t regrasps_ = 0;
   int64_t swings_ = 0;
+  int64_t floor_stops_ = 0;
   InputRejects rejects_;
   std::function<void(const std::string&)> trace_;
   void trace(const std::string& what) const;
