@@ -441,7 +441,9 @@ void ModelQExecutor::plan_open_pair() {
 
 void ModelQExecutor::plan_close_pair(double current) {
   Phase ph;
-  ph.name = current < cfg_.pair_current ? "1-2 pinch light" : "1-2 pinch";
+  // A light pinch is the swing's (its stop and its lift are learned apart from the full pinch's).
+  const bool light = current <= cfg_.pair_swing_current;
+  ph.name = light ? "1-2 pinch light" : "1-2 pinch";
   ph.min_s = 0.25;
   ph.max_s = 1.5;
   const bool from_fingers = plan_grasp_ == GraspState::kFingers || pair_loose_planned_;
@@ -453,15 +455,16 @@ void ModelQExecutor::plan_close_pair(double current) {
     set_pair(cfg_.pair_close_goal, current, cfg_.pair_speed);
     pinch_z0_ = com().z();
   };
-  ph.tick = [this, current, from_fingers] {
+  ph.tick = [this, current, from_fingers, light] {
     const bool still = std::abs(motors_.velocity[kPair]) < 0.05;
     const bool loaded = motors_.current[kPair] > 0.5 * current;
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
     if (still && loaded && elapsed >= 0.25) {
-      if (current < cfg_.pair_current) pair_light_contact_ = motors_.position[kPair];
-      if (from_fingers && have_pose()) {
+      if (light) pair_light_contact_ = motors_.position[kPair];
+      // (Only the swing's light pinch and the full pinch are learned: a regrasp's lighter one lifts less.)
+      if (from_fingers && have_pose() && (light || current >= cfg_.pair_current)) {
         // The pinch drags the object up as the distal links curl: learn by how much.
-        const int k = current < cfg_.pair_current ? 1 : 0;
+        const int k = light ? 1 : 0;
         const double lift = std::clamp(com().z() - pinch_z0_, -0.002, 0.008);
         pinch_drag_[k] += cfg_.pinch_drag_learn_rate * (lift - pinch_drag_[k]);
         if (trace_) trace(fmt("pinch lift %.2f mm -> drag[%d] %.2f mm", 1e3 * lift, k, 1e3 * pinch_drag_[k]));
@@ -733,9 +736,10 @@ void ModelQExecutor::plan_yaw_regrasp() {
   if (cfg_.place_before_pinch) {
     plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol, true, false);
   }
-  plan_close_pair(cfg_.pair_current);
+  const double pinch = cfg_.regrasp_pair_current > 0.0 ? cfg_.regrasp_pair_current : cfg_.pair_current;
+  plan_close_pair(pinch);
   if (cfg_.settle_release_slow) {
-    plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+    plan_release_fingers(pinch, pinch);
   } else {
     plan_open_fingers(cfg_.finger_open_speed);
   }
