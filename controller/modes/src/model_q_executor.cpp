@@ -739,7 +739,9 @@ void ModelQExecutor::plan_yaw_regrasp() {
   const double pinch = cfg_.regrasp_pair_current > 0.0 ? cfg_.regrasp_pair_current : cfg_.pair_current;
   plan_close_pair(pinch);
   if (cfg_.settle_release_slow) {
-    plan_release_fingers(pinch, pinch);
+    // The lighter pinch only while the weight moves from 3-4 to 1-2 (the shift along the axle happens
+    // then); the full pinch once 3-4 are off.
+    plan_release_fingers(pinch, cfg_.pair_current);
   } else {
     plan_open_fingers(cfg_.finger_open_speed);
   }

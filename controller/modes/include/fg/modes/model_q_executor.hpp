@@ -50,7 +50,7 @@ struct GaitConfig {
   double pair_current = 0.78;        // full pinch (about 100 N of differential tension)
   double pair_swing_current = 0.25;  // light pinch while the object swings on the axle
   double pair_release_current = 0.40;  // pinch while 3-4 let go (lowered to the swing current after)
-  double regrasp_pair_current = 0.0;  // 1-2 pinch of the yaw hand-back and after it (0: pair_current)
+  double regrasp_pair_current = 0.0;  // 1-2 pinch of the yaw hand-back while 3-4 let go (0: pair_current)
   double pair_slide_current = 0.15;  // loose pinch: free in torsion, still carrying the object's weight
   // Squaring a tilted cube in 3-4's grip before 1-2 let go (3-4 differential, 1-2 still pinching).
   double square_gain = 0.4;          // rad of 3-4 half-difference per (rad of tilt error * s)
