@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 816, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 808, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -90,7 +90,6 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("roll_correct_square_tol", &g->roll_correct_square_tol, "");
   b.add("roll_correct_square_gain", &g->roll_correct_square_gain, "");
   b.add("roll_correct_approach_speed", &g->roll_correct_approach_speed, "");
-  b.add("roll_correct_release_speed", &g->roll_correct_release_speed, "");
   b.add("roll_by_fingers", &g->roll_by_fingers, "");
   b.add("finger_roll_squeeze", &g->finger_roll_squeeze, "");
   b.add("finger_roll_recentre", &g->finger_roll_recentre, "");

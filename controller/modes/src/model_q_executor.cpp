@@ -657,9 +657,9 @@ void ModelQExecutor::plan_servo(std::function<Eigen::Vector2d()> target, const s
     }
     servo_ok_since_ = -1;
     // Lowering that the floor has held up for a while goes no lower in this grip (a catch after a slip
-    // lifts the grip off the floor and restarts the wait). A translation ends there, short (the step
-    // reports what it got); a placement that must succeed keeps trying until its timeout, then fails
-    // holding.
+    // lifts the grip off the floor and restarts the wait). A placement that need not reach its target (a
+    // translation, the swing's placement off the axle) ends there, short (a translation step reports
+    // what it got); one that must succeed keeps trying until its timeout, then fails holding.
     if (at_floor && ez < 0.0) {
       // Still creeping down at the floor is progress: the wait restarts at each new low.
       if (servo_floor_since_ < 0 || cm.z() < servo_floor_low_ - cfg_.slip_floor_progress) {
@@ -1018,7 +1018,7 @@ bool ModelQExecutor::plan_roll_correction(double rem) {
   // with 1-2 loosened for the turn the centre of mass walks sideways instead: controller/modes/README.md).
   plan_close_fingers(cfg_.finger_squeeze, cfg_.roll_correct_approach_speed);
   plan_square_in_grip(cfg_.roll_correct_square_tol, cfg_.roll_correct_square_gain, false);
-  plan_release_fingers(cfg_.pair_current, cfg_.pair_current, cfg_.roll_correct_release_speed);
+  plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
   plan_wait_rest("roll: squared", 0.1, 1.0);
   return true;
 }

@@ -111,8 +111,8 @@ struct GaitConfig {
   double servo_accept = 0.0025;          // m: still good enough for it at that timeout
   double slip_fast_current = 0.24;       // A: 3-4 grip this strong is far from slipping
   // A: mean 3-4 present current below which lowering stops (a slip-controlled descent of the cube to 10
-  // mm below its start ran away at 0.06-0.11 A, within one 0.1 s, and dropped it on 3 of 10 seeds; the
-  // lowerings that held stayed above 0.2 A)
+  // mm below its start ran away at 0.06-0.11 A, within 0.1 s, and dropped it on 4 of 10 seeds; at 0.12
+  // 3 of 9 still dropped it, at 0.14 z steps stopped 4-5 mm down)
   double slip_floor_current = 0.13;
   double slip_floor_hold_s = 1.5;        // s at that floor without a new low: a translation ends there, short
   double slip_floor_progress = 0.0003;   // m: a new low (on the servo's check mean) at the floor
@@ -155,7 +155,6 @@ struct GaitConfig {
   // as well it knocked the cube in yaw (7.3 deg off-axis in 15 deg rolls, was 4.9); here it saves 0.3 s
   // per 90 deg of roll.
   double roll_correct_approach_speed = 2.5;
-  double roll_correct_release_speed = 0.0;  // rad/s of 3-4's release after that squaring (0: finger_release_speed)
   // Roll by 3-4's differential instead of the swing (objects whose centre of mass stays on the pinch
   // axle, a sphere): 1-2 pinch, 3-4 close and stroke their half-difference toward the wanted roll (by
   // feedback on the estimate), 3-4 open; repeated.
@@ -261,7 +260,8 @@ class ModelQExecutor : public ModeExecutor {
   void plan_square_in_grip(double tol, double gain, bool must_reach);
   void plan_open_fingers(double speed);
   // Coordinated release onto the 1-2 pinch: the 3-4 tendon sum falls, their difference is kept (the
-  // object is not pushed sideways); the pinch drops to the swing current once 3-4 are off.
+  // object is not pushed sideways); the pinch goes to after_current once 3-4 are off. speed 0:
+  // finger_release_speed.
   void plan_release_fingers(double pinch_current, double after_current, double speed = 0.0);
   void plan_palm(std::function<double()> target, const std::string& name);
   void plan_servo(std::function<Eigen::Vector2d()> target, const std::string& name, double tol, bool must_reach,
