@@ -56,6 +56,60 @@ TEST(ModesSim, CanonicalGraspSettlesUnderTheAxle) {
   EXPECT_GT(r.rig->sim().object_hand_contacts(), 0);
 }
 
+// The settle turns the palm to the cube's yaw residual before 1-2 pinch: the pinch is square to the
+// faces (the palm's angle matches the cube's yaw modulo 90 deg), so a yaw stroke takes the cube to the
+// full palm limit past its square.
+TEST(ModesSim, TheSettlePinchesSquareToTheFaces) {
+  for (double start_yaw : {6.0, -6.0}) {
+    Trial r;
+    // Placed yawed off square: 3-4's take keeps a yaw error this small (Fig. 7's rho is about 10 deg).
+    fg::sim::Pose start = r.rig->canonical_start();
+    const Eigen::Quaterniond q0(start.orientation[0], start.orientation[1], start.orientation[2], start.orientation[3]);
+    const Eigen::Quaterniond q1 = Eigen::Quaterniond(Eigen::AngleAxisd(start_yaw * kDeg, Eigen::Vector3d::UnitZ())) * q0;
+    start.orientation = {q1.w(), q1.x(), q1.y(), q1.z()};
+    r.rig->reset(start);
+    grasp(r);
+    const Eigen::Matrix3d R = r.q().toRotationMatrix();
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    const double residual = yaw - (M_PI / 2) * std::round(yaw / (M_PI / 2));
+    EXPECT_GT(std::abs(residual), 2 * kDeg) << "start yaw " << start_yaw;
+    EXPECT_NEAR(r.rig->status().position[3], residual, 1.5 * kDeg) << "start yaw " << start_yaw;
+  }
+}
+
+// Right after a roll the cube hangs in 1-2's pinch: a yaw whose slip to square at the palm limit is
+// clear of 45 deg starts from there, without a settle first (3.5-4 s saved), within the 6 s budget.
+// One of the two directions always qualifies (the cube's yaw residual is against at most one).
+TEST(ModesSim, YawRightAfterARollSkipsTheSettleWhenItCan) {
+  int skipped = 0;
+  for (double sign : {1.0, -1.0}) {
+    Trial r(4);
+    std::vector<std::string> trace;
+    r.ex->set_trace([&trace](const std::string& t) { trace.push_back(t); });
+    grasp(r);
+    ASSERT_EQ(r.rig->act(*r.ex, {Mode::kRotX, 90 * kDeg}).status, Status::kDone);
+    ASSERT_FALSE(r.rig->sim().dropped());
+    trace.clear();
+    const Eigen::Quaterniond q0 = r.q();
+    const double t0 = r.rig->sim().time();
+    const StepResult s = r.rig->act(*r.ex, {Mode::kRotZ, sign * 90 * kDeg});
+    ASSERT_EQ(s.status, Status::kDone) << s.failure;
+    EXPECT_FALSE(r.rig->sim().dropped());
+    EXPECT_NEAR(relative_twists(r.q(), q0).z(), sign * 90 * kDeg, 10 * kDeg);
+    bool no_settle = false, settled = false;
+    for (const std::string& t : trace) {
+      if (t.find("yaw from the hang") != std::string::npos && t.find("no settle") != std::string::npos) no_settle = true;
+      if (t.find("end settled") != std::string::npos) settled = true;
+    }
+    EXPECT_NE(no_settle, settled) << "sign " << sign;
+    if (no_settle) {
+      ++skipped;
+      EXPECT_LE(r.rig->sim().time() - t0, 6.0) << "sign " << sign;
+    }
+  }
+  EXPECT_GE(skipped, 1);
+}
+
 TEST(ModesSim, SmallYawStepIsThePalmStroke) {
   Trial r;
   grasp(r);

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 808, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 824, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -45,6 +45,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("palm_tol", &g->palm_tol, "");
   b.add("regrasp_palm_to_residual", &g->regrasp_palm_to_residual, "");
   b.add("place_before_pinch", &g->place_before_pinch, "");
+  b.add("settle_palm_to_residual", &g->settle_palm_to_residual, "");
   b.add("servo_gain_z", &g->servo_gain_z, "");
   b.add("servo_gain_y", &g->servo_gain_y, "");
   b.add("roll_servo_gain_y", &g->roll_servo_gain_y, "");
@@ -112,6 +113,8 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("max_rotation", &g->max_rotation, "");
   b.add("max_translation", &g->max_translation, "");
   b.add("yaw_tol", &g->yaw_tol, "");
+  b.add("yaw_from_hanging", &g->yaw_from_hanging, "");
+  b.add("yaw_hang_tol", &g->yaw_hang_tol, "");
   b.add("pose_window", &g->pose_window, "");
 }
 

@@ -439,7 +439,7 @@ void ModelQExecutor::plan_open_pair() {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_close_pair(double current) {
+void ModelQExecutor::plan_close_pair(double current, bool learn) {
   Phase ph;
   // A light pinch is the swing's (its stop and its lift are learned apart from the full pinch's).
   const bool light = current <= cfg_.pair_swing_current;
@@ -455,14 +455,13 @@ void ModelQExecutor::plan_close_pair(double current) {
     set_pair(cfg_.pair_close_goal, current, cfg_.pair_speed);
     pinch_z0_ = com().z();
   };
-  ph.tick = [this, current, from_fingers, light] {
+  ph.tick = [this, current, from_fingers, light, learn] {
     const bool still = std::abs(motors_.velocity[kPair]) < 0.05;
     const bool loaded = motors_.current[kPair] > 0.5 * current;
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
     if (still && loaded && elapsed >= 0.25) {
-      if (light) pair_light_contact_ = motors_.position[kPair];
-      // (Only the swing's light pinch and the full pinch are learned: a regrasp's lighter one lifts less.)
-      if (from_fingers && have_pose() && (light || current >= cfg_.pair_current)) {
+      if (light && learn) pair_light_contact_ = motors_.position[kPair];
+      if (learn && from_fingers && have_pose() && (light || current >= cfg_.pair_current)) {
         // The pinch drags the object up as the distal links curl: learn by how much.
         const int k = light ? 1 : 0;
         const double lift = std::clamp(com().z() - pinch_z0_, -0.002, 0.008);
@@ -701,6 +700,9 @@ void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, doubl
 void ModelQExecutor::plan_settle() {
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
+  if (cfg_.settle_palm_to_residual && object_.yaw_period > 0.0) {
+    plan_palm([this] { return yaw_residual(); }, "settle: palm to the yaw residual");
+  }
   if (cfg_.place_before_pinch) {
     plan_servo([this] { return settle_target(); }, "settle: place under the axle", cfg_.servo_tol, true, false);
   }
@@ -733,11 +735,12 @@ void ModelQExecutor::plan_yaw_regrasp() {
   // The palm comes back to the object's yaw residual (1-2 pinch squarely); optionally to zero (1-2 then
   // pinch a few degrees off square, holding by friction; tried, it did not reduce the drift along x).
   plan_palm([this] { return cfg_.regrasp_palm_to_residual ? yaw_residual() : 0.0; }, "yaw: palm back");
+  const double pinch = cfg_.regrasp_pair_current > 0.0 ? std::min(cfg_.regrasp_pair_current, cfg_.pair_current)
+                                                       : cfg_.pair_current;
   if (cfg_.place_before_pinch) {
     plan_servo([this] { return settle_target(); }, "yaw: height servo", cfg_.servo_tol, true, false);
   }
-  const double pinch = cfg_.regrasp_pair_current > 0.0 ? cfg_.regrasp_pair_current : cfg_.pair_current;
-  plan_close_pair(pinch);
+  plan_close_pair(pinch, pinch >= cfg_.pair_current);
   if (cfg_.settle_release_slow) {
     // The lighter pinch only while the weight moves from 3-4 to 1-2 (the shift along the axle happens
     // then); the full pinch once 3-4 are off.
@@ -1082,7 +1085,17 @@ bool ModelQExecutor::plan_next() {
       return false;
     case Job::kYaw: {
       if (stage_ == 99) return false;
-      if (!settled_ || grasp_ != GraspState::kPair) {
+      // From the hang a roll leaves, a yaw needs no settle if the palm alone does it, or if the object's
+      // yaw residual leaves the slip to square at the palm limit clear of 45 deg.
+      const bool stroke_only = std::abs(palm() + action_.magnitude - progress_) <= cfg_.palm_limit;
+      const bool from_hang = grasp_ == GraspState::kPair && !settled_ && cfg_.yaw_from_hanging &&
+                             cfg_.place_before_pinch && have_pose() &&
+                             (stroke_only || yaw_residual() * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol);
+      if (trace_ && grasp_ == GraspState::kPair && !settled_ && cfg_.yaw_from_hanging) {
+        trace(fmt("yaw from the hang: residual %.1f deg%s -> %s", yaw_residual() * 180 / M_PI,
+                  stroke_only ? ", palm stroke only" : "", from_hang ? "no settle" : "settle first"));
+      }
+      if (grasp_ != GraspState::kPair || (!settled_ && !from_hang)) {
         plan_settle();
         return true;
       }

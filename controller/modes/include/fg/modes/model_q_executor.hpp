@@ -7,7 +7,8 @@
 // Grasp states (fingers 1-2 = the rotary pair on the palm joint, fingers 3-4 = the individually driven
 // pair):
 //   pair     1-2 pinch, 3-4 open. "Settled" when the centre of mass hangs settle_drop below the pinch axle
-//            (the state yaw runs from); "hanging" after a roll swing (centre of mass swing_radius below).
+//            (the state yaw runs from); "hanging" after a roll swing (centre of mass swing_radius below;
+//            yaw may start from there too).
 //   fingers  3-4 hold, 1-2 open: the palm can turn freely; 3-4 place the object by feedback (tendon sum
 //            lifts it, tendon difference shifts it in y).
 //   both     all four fingers hold (the end state of a translation).
@@ -50,7 +51,13 @@ struct GaitConfig {
   double pair_current = 0.78;        // full pinch (about 100 N of differential tension)
   double pair_swing_current = 0.25;  // light pinch while the object swings on the axle
   double pair_release_current = 0.40;  // pinch while 3-4 let go (lowered to the swing current after)
-  double regrasp_pair_current = 0.0;  // 1-2 pinch of the yaw hand-back while 3-4 let go (0: pair_current)
+  // 1-2 pinch of the yaw hand-back while 3-4 let go (0: pair_current; never above it). The cube slides
+  // along the differential pair's axle as its weight moves to 1-2, pitching it, and more so the harder
+  // they pinch; too light a pinch lets it sag down the pads instead. Twelve +90 deg regrasps in a row
+  // (seeds 1-6): at the full pinch the pitch grew 3-17 deg and the cube dropped at the 5th-8th; at 0.4 A
+  // it settled at 4-5 deg, at 0.35 at 2-3 deg, no drop; at 0.3 it sagged about 1 mm per regrasp and
+  // dropped at the 6th-8th (0.25: the 4th).
+  double regrasp_pair_current = 0.35;
   double pair_slide_current = 0.15;  // loose pinch: free in torsion, still carrying the object's weight
   // Squaring a tilted cube in 3-4's grip before 1-2 let go (3-4 differential, 1-2 still pinching).
   double square_gain = 0.4;          // rad of 3-4 half-difference per (rad of tilt error * s)
@@ -90,6 +97,11 @@ struct GaitConfig {
   // slip down grippy pads runs away) and that need no settling (a sphere: its centre of mass is on any
   // pinch axle): 1-2 then pinch it where 3-4 hold it.
   bool place_before_pinch = true;
+  // Settle: the palm turns to the object's yaw residual while 3-4 hold it, so that 1-2 pinch it
+  // squarely (else at zero, a few degrees off square, held by friction). A yaw stroke from a square
+  // pinch brings the object to the full palm limit past its square, clear of the 45 deg where the
+  // slip to square at the regrasp could go either way.
+  bool settle_palm_to_residual = true;
   // 3-4 placement servo (integral law on the tendon sum s and half-difference d: g3 = s + d, g4 = s - d).
   double servo_gain_z = 90.0;            // rad of s per (m of z error * s)
   double servo_gain_y = 110.0;           // rad of d per (m of y error * s); y falls as d grows
@@ -127,7 +139,10 @@ struct GaitConfig {
   double pinch_drag = 0.0027;            // initial estimate of how far a full 1-2 pinch lifts the object
   double pinch_drag_light = 0.0005;      // the same for a light pinch
   double pinch_drag_learn_rate = 0.5;    // weight of each pinch's measured lift
-  double swing_radius = 0.009;           // centre of mass off the axle before a swing
+  // Centre of mass off the axle before a swing, and so below it after: near the settle height, so that
+  // a yaw can start from that hang (yaw_from_hanging; from 9 mm it dropped the cube in 7 of 8 mixed
+  // sequences, 3-4 taking it too low at the palm limit). Roll errors and times are unchanged.
+  double swing_radius = 0.005;
   // Roll.
   double roll_max_step = 1.66;           // rad (95 deg) per swing
   double swing_gain = 0.93;              // landed / asked swing angle, first guess (learned)
@@ -145,7 +160,7 @@ struct GaitConfig {
   // squares the tilt, 1-2 re-pinch under the centre of mass). The swing's landing scatters by several
   // degrees at the tracker's latency; the squaring is feedback.
   bool roll_correct = true;
-  double roll_correct_tol = 0.05;        // rad (2.9 deg)
+  double roll_correct_tol = 0.03;        // rad (1.7 deg; at 2.9 one mixed sequence of 8 ended 5.2 deg off)
   double roll_correct_band = 0.09;       // rad (5.2 deg)
   bool roll_correct_in_pinch = true;     // squared by 3-4 while 1-2 keep pinching (else by a settle)
   double roll_correct_square_tol = 0.02;   // rad (1.1 deg): tolerance of that squaring
@@ -184,6 +199,14 @@ struct GaitConfig {
   double max_rotation = 4.0 * M_PI;      // rad, largest |magnitude| of one rotation action
   double max_translation = 0.020;        // m, largest |magnitude| of one translation action
   double yaw_tol = 0.015;                // rad: regrasp stage is done when the rest is below this
+  // Yaw straight from the hang a roll leaves (1-2 pinching, centre of mass swing_radius below the
+  // axle), without a settle first (3-3.5 s: a yaw right after a roll took 8 s, now 4.7-5.1), since the
+  // regrasp at the palm limit places the object at the settle height anyway. Only if the palm alone
+  // does the yaw, or the object's yaw is off square by less than yaw_hang_tol against the stroke: the
+  // slip to square at the limit needs it well past 45 deg from its last square (at 5 deg against, 3-4
+  // took it at 47 deg and dropped it). Only with place_before_pinch (the regrasp's placement).
+  bool yaw_from_hanging = true;
+  double yaw_hang_tol = 0.035;           // rad (2 deg)
   int pose_window = 5;                   // frames averaged for a measurement
 };
 
@@ -253,7 +276,9 @@ class ModelQExecutor : public ModeExecutor {
   void plan_settle();
   void plan_close_fingers(double squeeze, double speed = 0.0);  // speed 0: finger_approach_speed
   void plan_open_pair();
-  void plan_close_pair(double current);
+  // learn: the swing's light pinch and the full pinch learn their lift and stop (not the yaw hand-back's
+  // lighter pinch: it lifts less, and the object sags in it as 3-4 let go).
+  void plan_close_pair(double current, bool learn = true);
   void plan_loosen_pair(double current);
   // 3-4 (closed on the object, 1-2 pinching, palm at zero) turn it square about the pinch axle by their
   // difference; must_reach: fail at the timeout unless within square_accept (1-2 are to let go next).
