@@ -23,4 +23,12 @@ if(TARGET fg_modes_sim)
            COMMAND mode_characterize --object cube --seed 1 --gait ${CMAKE_CURRENT_BINARY_DIR}/no_such_gait.json)
   set_tests_properties(modes.mode_characterize.bad_gait_file PROPERTIES LABELS modes
                        PASS_REGULAR_EXPRESSION "mode_characterize: cannot open config file .*no_such_gait.json")
+  add_test(NAME modes.mode_characterize.bad_sequence COMMAND mode_characterize --object cube --seed 1 --sequence "yaw:90,pitch:5")
+  set_tests_properties(modes.mode_characterize.bad_sequence PROPERTIES LABELS modes
+                       PASS_REGULAR_EXPRESSION "mode_characterize: --sequence: bad sequence item 'pitch:5'")
+  # A short user sequence end to end: the table, the outputs and the last line.
+  add_test(NAME modes.mode_characterize.sequence
+           COMMAND mode_characterize --object cube --seed 1 --sequence "yaw:+5x2,z:+2" --out ${CMAKE_CURRENT_BINARY_DIR}/seq_run)
+  set_tests_properties(modes.mode_characterize.sequence PROPERTIES LABELS modes TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "yaw \\+5 deg +2 +0 .*yaw_deg=0.0 roll_deg=0.0 ytrans_mm=0.0 ztrans_mm=0.0 drops=0")
 endif()

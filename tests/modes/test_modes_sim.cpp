@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fg/modes/characterize.hpp"
 #include "fg/modes/model_q_modes.hpp"
 #include "fg/modes/sim_rig.hpp"
 
@@ -39,6 +40,29 @@ void grasp(Trial& r) {
   const StepResult g = r.rig->grasp(*r.ex);
   ASSERT_EQ(g.status, Status::kDone) << g.failure;
   ASSERT_FALSE(r.rig->sim().dropped());
+}
+
+TEST(Characterize, ParsesASequenceAndNamesABadItem) {
+  std::vector<std::pair<Mode, double>> seq;
+  std::string why;
+  ASSERT_TRUE(parse_sequence("yaw:+90x3,roll:-15,y:5,z:-2.5", &seq, &why)) << why;
+  ASSERT_EQ(seq.size(), 6u);
+  EXPECT_EQ(seq[0].first, Mode::kRotZ);
+  EXPECT_NEAR(seq[2].second, 90 * kDeg, 1e-12);
+  EXPECT_EQ(seq[3].first, Mode::kRotX);
+  EXPECT_NEAR(seq[3].second, -15 * kDeg, 1e-12);
+  EXPECT_EQ(seq[4].first, Mode::kTransY);
+  EXPECT_NEAR(seq[4].second, 0.005, 1e-12);
+  EXPECT_NEAR(seq[5].second, -0.0025, 1e-12);
+  for (const char* bad : {"", "yaw", "pitch:10", "yaw:abc", "yaw:10q", "yaw:0", "yaw:400", "z:25", "yaw:10x0",
+                          "yaw:10x101", "yaw:10x", "roll:nan", "yaw:90,,roll:90", "yaw:90x100,yaw:90x100,yaw:90x100,"
+                          "yaw:90x100,yaw:90x100,yaw:90x1"}) {
+    EXPECT_FALSE(parse_sequence(bad, &seq, &why)) << bad;
+    EXPECT_TRUE(seq.empty()) << bad;
+    EXPECT_FALSE(why.empty()) << bad;
+  }
+  EXPECT_FALSE(parse_sequence("yaw:90,pitch:5", &seq, &why));
+  EXPECT_NE(why.find("'pitch:5'"), std::string::npos) << why;
 }
 
 TEST(ModesSim, CanonicalGraspSettlesUnderTheAxle) {

@@ -47,9 +47,13 @@ int do_main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of the pose-estimate noise and the randomised runs")->required();
   app.add_option("--out", out, "output folder for steps.csv, fig7.csv, steps.png, fig7.png (default runs/mode_characterize-OBJECT-sSEED)");
   app.add_option("--suite", suite,
-                 "characterize (per-mode steps + Fig. 7), steps, fig7, or acceptance (adds the mixed sequence "
-                 "and the randomised runs)")
-      ->check(CLI::IsMember({"characterize", "steps", "fig7", "acceptance"}));
+                 "characterize (per-mode steps + Fig. 7), steps, fig7, acceptance (adds the mixed sequence "
+                 "and the randomised runs), or sequence (--sequence's steps)")
+      ->check(CLI::IsMember({"characterize", "steps", "fig7", "acceptance", "sequence"}));
+  std::string sequence;
+  app.add_option("--sequence", sequence,
+                 "steps from the canonical grasp, comma-separated MODE:VALUE[xN] (yaw, roll in deg; y, z in mm; "
+                 "xN repeats), e.g. yaw:+90x5,roll:-90,z:-5; implies --suite sequence");
   app.add_option("--runs", o.randomised_runs, "randomised runs in the acceptance suite")->check(CLI::Range(0, 200));
   app.add_option("--models-dir", o.models_dir, "models directory (default: the build tree's)");
   o.min_latency_frames = o.max_latency_frames = 3;
@@ -63,6 +67,21 @@ int do_main(int argc, char** argv) {
   app.add_option("--gait", gait_file, "JSON file of gait parameters (keys: GaitConfig field names) over the object's");
   CLI11_PARSE(app, argc, argv);
   o.max_latency_frames = o.min_latency_frames;
+  if (!sequence.empty()) {
+    if (app.count("--suite") > 0 && suite != "sequence") {
+      std::fprintf(stderr, "mode_characterize: --sequence runs its own suite; drop --suite %s\n", suite.c_str());
+      return 2;
+    }
+    suite = "sequence";
+    std::string why;
+    if (!fg::modes::parse_sequence(sequence, &o.sequence, &why)) {
+      std::fprintf(stderr, "mode_characterize: --sequence: %s\n", why.c_str());
+      return 2;
+    }
+  } else if (suite == "sequence") {
+    std::fprintf(stderr, "mode_characterize: --suite sequence needs --sequence\n");
+    return 2;
+  }
   if (out.empty()) out = "runs/mode_characterize-" + o.object + "-s" + std::to_string(o.seed);
   if (!fg::sim::is_object_name(o.object)) {
     std::fprintf(stderr, "mode_characterize: unknown object '%s'\n", o.object.c_str());
@@ -103,15 +122,19 @@ int do_main(int argc, char** argv) {
     if (suite == "characterize" || suite == "steps") fg::modes::run_steps_suite(o, &r);
     if (suite == "characterize" || suite == "fig7") fg::modes::run_fig7_suite(o, &r);
     if (suite == "acceptance") fg::modes::run_acceptance_suite(o, &r);
+    if (suite == "sequence") fg::modes::run_sequence_suite(o, &r);
   } catch (const fg::sim::SimError& e) {
     std::fprintf(stderr, "mode_characterize: %s\n", e.what());
     return 3;
   }
 
-  print_table(fg::modes::summarize(r.steps, "steps"), "per-step displacement from the canonical grasp (truth)");
+  if (suite != "sequence") {
+    print_table(fg::modes::summarize(r.steps, "steps"), "per-step displacement from the canonical grasp (truth)");
+  }
   if (suite == "acceptance") {
     print_table(fg::modes::summarize(r.steps, "randomised"), "randomised runs (truth)");
   }
+  if (suite == "sequence") print_table(fg::modes::summarize(r.steps, "sequence"), "the sequence's steps (truth)");
   std::printf("\ncumulative: yaw +%.1f / -%.1f deg, roll +%.1f / -%.1f deg, y +%.1f / -%.1f mm, z +%.1f / -%.1f mm\n",
               r.yaw_pos / kDeg, r.yaw_neg / kDeg, r.roll_pos / kDeg, r.roll_neg / kDeg, r.y_pos * 1e3, r.y_neg * 1e3,
               r.z_pos * 1e3, r.z_neg * 1e3);

@@ -315,6 +315,84 @@ void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
   r->roll_s_per_90 = nr > 0 ? tr / nr : 0.0;
 }
 
+void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
+  BlockResult b = run_block(o, "sequence", "sequence of " + std::to_string(o.sequence.size()) + " steps", o.sequence,
+                            o.seed);
+  r->drops += b.dropped ? 1 : 0;
+  r->failures += b.failures;
+  accumulate(b.steps, Mode::kRotZ, &r->yaw_pos, &r->yaw_neg);
+  accumulate(b.steps, Mode::kRotX, &r->roll_pos, &r->roll_neg);
+  accumulate(b.steps, Mode::kTransY, &r->y_pos, &r->y_neg);
+  accumulate(b.steps, Mode::kTransZ, &r->z_pos, &r->z_neg);
+  double ty = 0, ny = 0, tr = 0, nr = 0;
+  for (const auto& s : b.steps) {
+    if (!s.ok || std::abs(s.requested) < 80 * kDeg) continue;
+    if (s.mode == Mode::kRotZ) { ty += s.duration; ny += std::abs(s.achieved) / (90 * kDeg); }
+    if (s.mode == Mode::kRotX) { tr += s.duration; nr += std::abs(s.achieved) / (90 * kDeg); }
+  }
+  r->yaw_s_per_90 = ny > 0 ? ty / ny : 0.0;
+  r->roll_s_per_90 = nr > 0 ? tr / nr : 0.0;
+  r->steps.insert(r->steps.end(), b.steps.begin(), b.steps.end());
+}
+
+bool parse_sequence(const std::string& text, std::vector<std::pair<Mode, double>>* out, std::string* why) {
+  out->clear();
+  auto bad = [why, out](const std::string& item, const std::string& what) {
+    out->clear();
+    if (why) *why = "bad sequence item '" + item + "': " + what;
+    return false;
+  };
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const size_t colon = item.find(':');
+    if (colon == std::string::npos) return bad(item, "expected MODE:VALUE[xN]");
+    const std::string name = item.substr(0, colon);
+    Mode m = Mode::kNone;
+    if (name == "yaw") m = Mode::kRotZ;
+    if (name == "roll") m = Mode::kRotX;
+    if (name == "y") m = Mode::kTransY;
+    if (name == "z") m = Mode::kTransZ;
+    if (m == Mode::kNone) return bad(item, "mode must be yaw, roll, y or z");
+    std::string rest = item.substr(colon + 1);
+    int repeat = 1;
+    const size_t x = rest.find('x');
+    if (x != std::string::npos) {
+      const std::string n = rest.substr(x + 1);
+      size_t used = 0;
+      try {
+        repeat = std::stoi(n, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (n.empty() || used != n.size() || repeat < 1 || repeat > 100) return bad(item, "repeat count must be 1-100");
+      rest = rest.substr(0, x);
+    }
+    double v = 0.0;
+    size_t used = 0;
+    try {
+      v = std::stod(rest, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (rest.empty() || used != rest.size() || !std::isfinite(v) || v == 0.0) return bad(item, "value must be a non-zero number");
+    const bool rot = m == Mode::kRotZ || m == Mode::kRotX;
+    if (rot && std::abs(v) > 360.0) return bad(item, "rotations are at most 360 deg");
+    if (!rot && std::abs(v) > 20.0) return bad(item, "translations are at most 20 mm");
+    for (int i = 0; i < repeat; ++i) out->emplace_back(m, rot ? v * kDeg : v * 1e-3);
+  }
+  if (out->empty()) {
+    if (why) *why = "empty sequence";
+    return false;
+  }
+  if (out->size() > 500) {
+    out->clear();
+    if (why) *why = "at most 500 steps";
+    return false;
+  }
+  return true;
+}
+
 void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
   const int n = 11;
   const char axes[3] = {'x', 'y', 'z'};

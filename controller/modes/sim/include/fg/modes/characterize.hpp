@@ -7,6 +7,7 @@
 //               +-0.5 rad, the grasp transferred to the other pair, reconfiguration per axis, rho estimate
 //   acceptance  the acceptance runs (360 deg each way, mixed sequence closed on the estimate,
 //               small steps, translations, seeded randomised runs)
+//   sequence    a user's sequence of steps from the canonical grasp (--sequence "yaw:+90x5,roll:-90")
 #pragma once
 
 #include <cstdint>
@@ -82,6 +83,7 @@ struct CharacterizeOptions {
   // late, which mode_characterize uses by default.
   int min_latency_frames = 0, max_latency_frames = 0;
   std::optional<GaitConfig> gait;  // gait parameters of every run (unset: gait_for(object))
+  std::vector<std::pair<Mode, double>> sequence;  // the sequence suite's steps (rad, m)
 };
 
 struct CharacterizeResult {
@@ -106,6 +108,12 @@ struct CharacterizeResult {
 void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r);
 void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r);
 void run_acceptance_suite(const CharacterizeOptions& o, CharacterizeResult* r);
+void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r);
+
+// A sequence of steps as text: comma-separated MODE:VALUE[xN], MODE one of yaw, roll (VALUE in deg, at
+// most 360 in size), y, z (VALUE in mm, at most 20), N a repeat count 1-100; e.g. "yaw:+90x5,roll:-15,z:-5".
+// Returns false with why (naming the bad item) on anything else.
+bool parse_sequence(const std::string& text, std::vector<std::pair<Mode, double>>* out, std::string* why);
 
 std::vector<ModeSummary> summarize(const std::vector<StepRecord>& steps, const std::string& suite);
 const char* mode_name(Mode m);
