@@ -215,6 +215,30 @@ void accumulate(const std::vector<StepRecord>& steps, Mode m, double* pos, doubl
   *neg = std::max(*neg, rot ? std::max(-lo, back) : -lo);
 }
 
+// A block's drops, failures, cumulative motion per mode and records, into the result.
+void absorb_block(const BlockResult& b, CharacterizeResult* r) {
+  r->drops += b.dropped ? 1 : 0;
+  r->failures += b.failures;
+  accumulate(b.steps, Mode::kRotZ, &r->yaw_pos, &r->yaw_neg);
+  accumulate(b.steps, Mode::kRotX, &r->roll_pos, &r->roll_neg);
+  accumulate(b.steps, Mode::kTransY, &r->y_pos, &r->y_neg);
+  accumulate(b.steps, Mode::kTransZ, &r->z_pos, &r->z_neg);
+  r->steps.insert(r->steps.end(), b.steps.begin(), b.steps.end());
+}
+
+// Simulated time per 90 deg of yaw and of roll, over the suite's completed steps of 80 deg or more.
+void time_per_90(CharacterizeResult* r, const std::string& suite) {
+  const double d90 = 90 * kDeg;
+  double ty = 0, ny = 0, tr = 0, nr = 0;
+  for (const auto& s : r->steps) {
+    if (s.suite != suite || !s.ok || std::abs(s.requested) < 80 * kDeg) continue;
+    if (s.mode == Mode::kRotZ) { ty += s.duration; ny += std::abs(s.achieved) / d90; }
+    if (s.mode == Mode::kRotX) { tr += s.duration; nr += std::abs(s.achieved) / d90; }
+  }
+  r->yaw_s_per_90 = ny > 0 ? ty / ny : 0.0;
+  r->roll_s_per_90 = nr > 0 ? tr / nr : 0.0;
+}
+
 Variation random_variation(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Variation v;
@@ -295,44 +319,15 @@ void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
     }
     blocks.push_back(b);
   }
-  for (const auto& blk : blocks) {
-    BlockResult b = run_block(o, "steps", blk.name, blk.seq, o.seed);
-    r->drops += b.dropped ? 1 : 0;
-    r->failures += b.failures;
-    accumulate(b.steps, M::kRotZ, &r->yaw_pos, &r->yaw_neg);
-    accumulate(b.steps, M::kRotX, &r->roll_pos, &r->roll_neg);
-    accumulate(b.steps, M::kTransY, &r->y_pos, &r->y_neg);
-    accumulate(b.steps, M::kTransZ, &r->z_pos, &r->z_neg);
-    r->steps.insert(r->steps.end(), b.steps.begin(), b.steps.end());
-  }
-  double ty = 0, ny = 0, tr = 0, nr = 0;
-  for (const auto& s : r->steps) {
-    if (s.suite != "steps" || !s.ok || std::abs(s.requested) < 80 * kDeg) continue;
-    if (s.mode == M::kRotZ) { ty += s.duration; ny += std::abs(s.achieved) / d90; }
-    if (s.mode == M::kRotX) { tr += s.duration; nr += std::abs(s.achieved) / d90; }
-  }
-  r->yaw_s_per_90 = ny > 0 ? ty / ny : 0.0;
-  r->roll_s_per_90 = nr > 0 ? tr / nr : 0.0;
+  for (const auto& blk : blocks) absorb_block(run_block(o, "steps", blk.name, blk.seq, o.seed), r);
+  time_per_90(r, "steps");
 }
 
 void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
-  BlockResult b = run_block(o, "sequence", "sequence of " + std::to_string(o.sequence.size()) + " steps", o.sequence,
-                            o.seed);
-  r->drops += b.dropped ? 1 : 0;
-  r->failures += b.failures;
-  accumulate(b.steps, Mode::kRotZ, &r->yaw_pos, &r->yaw_neg);
-  accumulate(b.steps, Mode::kRotX, &r->roll_pos, &r->roll_neg);
-  accumulate(b.steps, Mode::kTransY, &r->y_pos, &r->y_neg);
-  accumulate(b.steps, Mode::kTransZ, &r->z_pos, &r->z_neg);
-  double ty = 0, ny = 0, tr = 0, nr = 0;
-  for (const auto& s : b.steps) {
-    if (!s.ok || std::abs(s.requested) < 80 * kDeg) continue;
-    if (s.mode == Mode::kRotZ) { ty += s.duration; ny += std::abs(s.achieved) / (90 * kDeg); }
-    if (s.mode == Mode::kRotX) { tr += s.duration; nr += std::abs(s.achieved) / (90 * kDeg); }
-  }
-  r->yaw_s_per_90 = ny > 0 ? ty / ny : 0.0;
-  r->roll_s_per_90 = nr > 0 ? tr / nr : 0.0;
-  r->steps.insert(r->steps.end(), b.steps.begin(), b.steps.end());
+  absorb_block(run_block(o, "sequence", "sequence of " + std::to_string(o.sequence.size()) + " steps", o.sequence,
+                         o.seed),
+               r);
+  time_per_90(r, "sequence");
 }
 
 bool parse_sequence(const std::string& text, std::vector<std::pair<Mode, double>>* out, std::string* why) {
