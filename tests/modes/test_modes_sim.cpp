@@ -134,6 +134,30 @@ TEST(ModesSim, YawRightAfterARollSkipsTheSettleWhenItCan) {
   EXPECT_GE(skipped, 1);
 }
 
+// A hang deeper than yaw_hang_depth below the settled height (here from a 9 mm swing radius) settles
+// first: from there 3-4's take at the palm limit was too low and dropped the cube in 7 of 8 sequences.
+TEST(ModesSim, YawAfterADeepHangSettlesFirst) {
+  RigConfig rc;
+  rc.seed = 4;
+  SimRig rig(rc);
+  GaitConfig gc;
+  gc.swing_radius = 0.009;
+  ModelQExecutor ex(rig.object_model(), gc);
+  std::vector<std::string> trace;
+  ex.set_trace([&trace](const std::string& t) { trace.push_back(t); });
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  ASSERT_EQ(rig.act(ex, {Mode::kRotX, 90 * kDeg}).status, Status::kDone);
+  trace.clear();
+  const StepResult s = rig.act(ex, {Mode::kRotZ, 90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_FALSE(rig.sim().dropped());
+  bool settle_first = false;
+  for (const std::string& t : trace) {
+    if (t.find("yaw from the hang") != std::string::npos && t.find("settle first") != std::string::npos) settle_first = true;
+  }
+  EXPECT_TRUE(settle_first);
+}
+
 TEST(ModesSim, SmallYawStepIsThePalmStroke) {
   Trial r;
   grasp(r);

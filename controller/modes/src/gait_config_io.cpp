@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 824, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 832, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -115,6 +115,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("yaw_tol", &g->yaw_tol, "");
   b.add("yaw_from_hanging", &g->yaw_from_hanging, "");
   b.add("yaw_hang_tol", &g->yaw_hang_tol, "");
+  b.add("yaw_hang_depth", &g->yaw_hang_depth, "");
   b.add("pose_window", &g->pose_window, "");
 }
 

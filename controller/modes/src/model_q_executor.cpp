@@ -1088,12 +1088,15 @@ bool ModelQExecutor::plan_next() {
       // From the hang a roll leaves, a yaw needs no settle if the palm alone does it, or if the object's
       // yaw residual leaves the slip to square at the palm limit clear of 45 deg.
       const bool stroke_only = std::abs(palm() + action_.magnitude - progress_) <= cfg_.palm_limit;
+      const double below = have_pose() ? axle_z_ - cfg_.settle_drop - com().z() : 0.0;  // under the settled height
       const bool from_hang = grasp_ == GraspState::kPair && !settled_ && cfg_.yaw_from_hanging &&
                              cfg_.place_before_pinch && have_pose() &&
-                             (stroke_only || yaw_residual() * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol);
+                             (stroke_only || (below < cfg_.yaw_hang_depth &&
+                                              yaw_residual() * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol));
       if (trace_ && grasp_ == GraspState::kPair && !settled_ && cfg_.yaw_from_hanging) {
-        trace(fmt("yaw from the hang: residual %.1f deg%s -> %s", yaw_residual() * 180 / M_PI,
-                  stroke_only ? ", palm stroke only" : "", from_hang ? "no settle" : "settle first"));
+        trace(fmt("yaw from the hang: residual %.1f deg, %.1f mm below the settled height%s -> %s",
+                  yaw_residual() * 180 / M_PI, 1e3 * below, stroke_only ? ", palm stroke only" : "",
+                  from_hang ? "no settle" : "settle first"));
       }
       if (grasp_ != GraspState::kPair || (!settled_ && !from_hang)) {
         plan_settle();

@@ -207,6 +207,7 @@ struct GaitConfig {
   // took it at 47 deg and dropped it). Only with place_before_pinch (the regrasp's placement).
   bool yaw_from_hanging = true;
   double yaw_hang_tol = 0.035;           // rad (2 deg)
+  double yaw_hang_depth = 0.003;         // m: and only hanging at most this far below the settled height
   int pose_window = 5;                   // frames averaged for a measurement
 };
 
