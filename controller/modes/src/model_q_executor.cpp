@@ -461,7 +461,7 @@ void ModelQExecutor::plan_close_pair(double current, bool learn) {
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
     if (still && loaded && elapsed >= 0.25) {
       if (light && learn) pair_light_contact_ = motors_.position[kPair];
-      if (learn && from_fingers && have_pose() && (light || current >= cfg_.pair_current)) {
+      if (learn && from_fingers && have_pose()) {
         // The pinch drags the object up as the distal links curl: learn by how much.
         const int k = light ? 1 : 0;
         const double lift = std::clamp(com().z() - pinch_z0_, -0.002, 0.008);
@@ -1029,6 +1029,22 @@ bool ModelQExecutor::plan_roll_correction(double rem) {
 // ---------------------------------------------------------------------------------------------------
 // Job planning
 
+bool ModelQExecutor::yaw_from_hang_ok() const {
+  if (grasp_ != GraspState::kPair || !cfg_.yaw_from_hanging || !cfg_.place_before_pinch || !have_pose()) return false;
+  // From the hang a roll leaves, a yaw needs no settle if the palm alone does it, or if the object hangs
+  // near the settled height and its yaw residual leaves the slip to square at the palm limit clear of 45 deg.
+  const bool stroke_only = std::abs(palm() + action_.magnitude - progress_) <= cfg_.palm_limit;
+  const double below = axle_z_ - cfg_.settle_drop - com().z();  // under the settled height
+  const double residual = yaw_residual();
+  const bool ok = stroke_only ||
+                  (below < cfg_.yaw_hang_depth && residual * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol);
+  if (trace_) {
+    trace(fmt("yaw from the hang: residual %.1f deg, %.1f mm below the settled height%s -> %s", residual * 180 / M_PI,
+              1e3 * below, stroke_only ? ", palm stroke only" : "", ok ? "no settle" : "settle first"));
+  }
+  return ok;
+}
+
 bool ModelQExecutor::plan_next() {
   plan_grasp_ = grasp_;
   pair_loose_planned_ = false;
@@ -1085,20 +1101,7 @@ bool ModelQExecutor::plan_next() {
       return false;
     case Job::kYaw: {
       if (stage_ == 99) return false;
-      // From the hang a roll leaves, a yaw needs no settle if the palm alone does it, or if the object's
-      // yaw residual leaves the slip to square at the palm limit clear of 45 deg.
-      const bool stroke_only = std::abs(palm() + action_.magnitude - progress_) <= cfg_.palm_limit;
-      const double below = have_pose() ? axle_z_ - cfg_.settle_drop - com().z() : 0.0;  // under the settled height
-      const bool from_hang = grasp_ == GraspState::kPair && !settled_ && cfg_.yaw_from_hanging &&
-                             cfg_.place_before_pinch && have_pose() &&
-                             (stroke_only || (below < cfg_.yaw_hang_depth &&
-                                              yaw_residual() * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol));
-      if (trace_ && grasp_ == GraspState::kPair && !settled_ && cfg_.yaw_from_hanging) {
-        trace(fmt("yaw from the hang: residual %.1f deg, %.1f mm below the settled height%s -> %s",
-                  yaw_residual() * 180 / M_PI, 1e3 * below, stroke_only ? ", palm stroke only" : "",
-                  from_hang ? "no settle" : "settle first"));
-      }
-      if (grasp_ != GraspState::kPair || (!settled_ && !from_hang)) {
+      if (grasp_ != GraspState::kPair || (!settled_ && !yaw_from_hang_ok())) {
         plan_settle();
         return true;
       }

@@ -308,6 +308,8 @@ class ModelQExecutor : public ModeExecutor {
   bool resting() const;                        // at rest on the frames since the phase began
   double yaw_residual() const;                 // object yaw modulo its period, rad
   double roll_residual() const;                // object tilt about x modulo its period, rad
+  // A yaw job may start from the hang a roll leaves, without a settle (yaw_from_hanging).
+  bool yaw_from_hang_ok() const;
   void checkpoint();                           // accumulate measured progress since the last call
   double palm() const { return motors_.position[3]; }
   Eigen::Vector2d settle_target() const;
