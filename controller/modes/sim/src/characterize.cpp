@@ -312,11 +312,12 @@ void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
     for (int i = 0; i < 4; ++i) b.seq.emplace_back(M::kRotX, -15 * kDeg);
     blocks.push_back(b);
   }
-  {
-    Block b{"y 2 x +5, 4 x -5, 2 x +5 mm, then z the same", {}};
-    for (const Mode m : {M::kTransY, M::kTransZ}) {
-      for (const double d : {0.005, 0.005, -0.005, -0.005, -0.005, -0.005, 0.005, 0.005}) b.seq.emplace_back(m, d);
-    }
+  // Translations: y, then z, each from a fresh canonical grasp like the rotations (z once followed y in
+  // the same hold and inherited the grip y left: its descent then stopped at the grip floor 4.9 mm below
+  // the start on seed 1, where from the canonical grasp it reaches the asked 10 mm).
+  for (const Mode m : {M::kTransY, M::kTransZ}) {
+    Block b{std::string(m == M::kTransY ? "y" : "z") + " 2 x +5, 4 x -5, 2 x +5 mm", {}};
+    for (const double d : {0.005, 0.005, -0.005, -0.005, -0.005, -0.005, 0.005, 0.005}) b.seq.emplace_back(m, d);
     blocks.push_back(b);
   }
   for (const auto& blk : blocks) absorb_block(run_block(o, "steps", blk.name, blk.seq, o.seed), r);
