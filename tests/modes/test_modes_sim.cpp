@@ -239,6 +239,48 @@ TEST(ModesSim, RollLandingOffSquareIsSquaredInThePinch) {
   EXPECT_LE(rig.sim().time() - t0, 8.0);
 }
 
+// Before a swing, 1-2 open only to the pre-approach position (short of the last light pinch's stop)
+// while the object has turned only about the pinch axle since that pinch: the second swing of a 180 deg
+// roll. After a yaw they open fully again (the object has turned about z, so its extent along the axle
+// may differ, and the palm is off zero; swing_angle, which that test uses, is checked in Angles).
+TEST(ModesSim, ASecondSwingOpensOnlyToThePreApproach) {
+  Trial r(5);
+  std::vector<std::string> trace;
+  r.ex->set_trace([&trace](const std::string& t) { trace.push_back(t); });
+  grasp(r);
+  const Eigen::Quaterniond q0 = r.q();
+  auto opens = [&trace](std::vector<double>* durations) {
+    int partial = 0;
+    for (const std::string& t : trace) {
+      if (t.find("1-2 open to the pre-approach") != std::string::npos) ++partial;
+      const size_t k = t.find("end 1-2 open after ");
+      if (k != std::string::npos) durations->push_back(std::stod(t.substr(k + 19)));
+    }
+    return partial;
+  };
+  trace.clear();
+  StepResult s = r.rig->act(*r.ex, {Mode::kRotX, 180 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  ASSERT_FALSE(r.rig->sim().dropped());
+  EXPECT_EQ(r.ex->swings(), 2);
+  EXPECT_NEAR(std::abs(relative_twists(r.q(), q0).x()), M_PI, 5 * kDeg);  // +-180 deg alike
+  std::vector<double> d;
+  EXPECT_EQ(opens(&d), 1);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_GE(d[0], r.ex->config().pair_open_s);  // fully open: no light pinch yet
+  EXPECT_LT(d[1], r.ex->config().pair_open_s);  // to the pre-approach
+  s = r.rig->act(*r.ex, {Mode::kRotZ, 90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  trace.clear();
+  s = r.rig->act(*r.ex, {Mode::kRotX, 90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_FALSE(r.rig->sim().dropped());
+  d.clear();
+  EXPECT_EQ(opens(&d), 0);
+  ASSERT_FALSE(d.empty());
+  EXPECT_GE(d[0], r.ex->config().pair_open_s);
+}
+
 TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {
   // The sphere: hand-overs without a slip (grippy 3-4 contacts from its scene), both ways, then a small
   // roll by 3-4's differential with 1-2 pinching.

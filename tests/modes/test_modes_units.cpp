@@ -99,6 +99,13 @@ TEST(Angles, TwistAndWrap) {
   EXPECT_NEAR(twist_angle(rz, Eigen::Vector3d::UnitZ()), 0.7, 1e-12);
   EXPECT_NEAR(twist_angle(rz, Eigen::Vector3d::UnitX()), 0.0, 1e-12);
   EXPECT_NEAR(twist_angle(rx, Eigen::Vector3d::UnitX()), -1.2, 1e-12);
+  EXPECT_NEAR(swing_angle(rx, Eigen::Vector3d::UnitX()), 0.0, 1e-9);
+  EXPECT_NEAR(swing_angle(rz, Eigen::Vector3d::UnitX()), 0.7, 1e-9);
+  EXPECT_NEAR(swing_angle(rz, Eigen::Vector3d::UnitZ()), 0.0, 1e-9);
+  // A roll, then a 3 deg turn about hand y: only the 3 deg is left.
+  const Eigen::Quaterniond ry(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitY()));
+  EXPECT_NEAR(swing_angle(ry * rx, Eigen::Vector3d::UnitX()), 3 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(swing_angle(rx * ry, Eigen::Vector3d::UnitX()), 3 * M_PI / 180, 1e-9);
   EXPECT_NEAR(wrap_pi(3 * M_PI / 2), -M_PI / 2, 1e-12);
   EXPECT_NEAR(wrap_quarter(50 * M_PI / 180), -40 * M_PI / 180, 1e-12);
   EXPECT_NEAR(wrap_quarter(-30 * M_PI / 180), -30 * M_PI / 180, 1e-12);

@@ -27,6 +27,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_speed", &g->pair_speed, "");
   b.add("pair_open_s", &g->pair_open_s, "");
   b.add("pair_preapproach", &g->pair_preapproach, "");
+  b.add("pair_open_to_preapproach", &g->pair_open_to_preapproach, "");
   b.add("grasp_pair_first", &g->grasp_pair_first, "");
   b.add("finger_open", &g->finger_open, "");
   b.add("finger_approach_speed", &g->finger_approach_speed, "");

@@ -416,7 +416,7 @@ void ModelQExecutor::plan_close_fingers(double squeeze, double speed) {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_open_pair() {
+void ModelQExecutor::plan_open_pair(bool to_preapproach) {
   // (Only with the palm at zero: 3-4's differential turns the object about the pinch axle, which lies
   // along hand x only then; the tilt is measured about hand x.)
   if (plan_grasp_ == GraspState::kBoth && object_.yaw_period > 0.0) {
@@ -428,11 +428,22 @@ void ModelQExecutor::plan_open_pair() {
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
   Phase ph;
   ph.name = "1-2 open";
-  ph.min_s = cfg_.pair_open_s;
+  // Short of the last light pinch's stop, where the pre-approach waits: clear of the object if it has
+  // turned only about the pinch axle (x) since (its extent along x is then unchanged; 3-4 move it in y
+  // and z and turn it about x), and the placement starts sooner.
+  bool partial = to_preapproach && cfg_.pair_open_to_preapproach && cfg_.pair_preapproach > 0.0 &&
+                 pair_light_contact_.has_value() && have_pose();
+  if (partial) partial = swing_angle(orientation() * pair_light_q_.inverse(), Eigen::Vector3d::UnitX()) < 0.05;
+  ph.min_s = partial ? 0.1 : cfg_.pair_open_s;
   ph.max_s = 1.5;
-  ph.enter = [this] { set_pair(cfg_.pair_open, cfg_.pair_current, cfg_.pair_speed); };
-  ph.tick = [this] {
-    const bool open = motors_.position[kPair] < cfg_.pair_open + 0.08;
+  auto goal = std::make_shared<double>(cfg_.pair_open);
+  ph.enter = [this, goal, partial] {
+    *goal = partial ? std::max(cfg_.pair_open, *pair_light_contact_ - cfg_.pair_preapproach) : cfg_.pair_open;
+    if (partial && trace_) trace(fmt("1-2 open to the pre-approach (spool %.2f rad)", *goal));
+    set_pair(*goal, cfg_.pair_current, cfg_.pair_speed);
+  };
+  ph.tick = [this, goal] {
+    const bool open = motors_.position[kPair] < *goal + 0.08;
     if (open) grasp_ = grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
     return open;
   };
@@ -460,7 +471,10 @@ void ModelQExecutor::plan_close_pair(double current, bool learn) {
     const bool loaded = motors_.current[kPair] > 0.5 * current;
     const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
     if (still && loaded && elapsed >= 0.25) {
-      if (light && learn) pair_light_contact_ = motors_.position[kPair];
+      if (light && learn) {
+        pair_light_contact_ = motors_.position[kPair];
+        if (have_pose()) pair_light_q_ = orientation();
+      }
       if (learn && from_fingers && have_pose()) {
         // The pinch drags the object up as the distal links curl: learn by how much.
         const int k = light ? 1 : 0;
@@ -763,7 +777,8 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   cycle_target_ = cycle_target;
   cycle_q0_ = orientation();
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
-  if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
+  // (Partly open only with the palm at zero: turning it, the pads would sweep round the object.)
+  if (plan_grasp_ == GraspState::kBoth) plan_open_pair(std::abs(palm()) <= cfg_.palm_tol);
   // The axle must lie along x: 3-4 hold while the palm turns back.
   if (std::abs(palm()) > cfg_.palm_tol) plan_palm([] { return 0.0; }, "roll: palm to zero");
   auto aim = [this] {

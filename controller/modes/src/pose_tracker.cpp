@@ -90,6 +90,12 @@ double twist_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis) {
   return wrap_pi(2.0 * std::atan2(p, q.w()));
 }
 
+double swing_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d a = axis.normalized();
+  const Eigen::Quaterniond twist(Eigen::AngleAxisd(twist_angle(q, a), a));
+  return (q * twist.inverse()).angularDistance(Eigen::Quaterniond::Identity());
+}
+
 Eigen::Vector3d axis_nearest_up(const Eigen::Quaterniond& q) {
   const Eigen::Matrix3d R = q.toRotationMatrix();
   int best = 0;

@@ -71,6 +71,10 @@ struct GaitConfig {
   double pair_open_s = 0.35;         // time for the opened fingers to clear the object
   double pair_preapproach = 0.15;    // rad of spool short of the last light pinch's stop: 1-2 wait there
                                      // while 3-4 place the object for a swing (0: they wait open)
+  // Before a swing, 1-2 open only to that pre-approach position (they came back to it from fully open
+  // anyway), if the object has turned only about the pinch axle since that light pinch (its extent
+  // along the axle is the same): the placement starts sooner.
+  bool pair_open_to_preapproach = true;
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
@@ -276,7 +280,8 @@ class ModelQExecutor : public ModeExecutor {
   bool plan_next();
   void plan_settle();
   void plan_close_fingers(double squeeze, double speed = 0.0);  // speed 0: finger_approach_speed
-  void plan_open_pair();
+  // to_preapproach: only as far as the pre-approach position (pair_open_to_preapproach), else fully.
+  void plan_open_pair(bool to_preapproach = false);
   // learn: the swing's light pinch and the full pinch learn their lift and stop (not the yaw hand-back's
   // lighter pinch: it lifts less, and the object sags in it as 3-4 let go).
   void plan_close_pair(double current, bool learn = true);
@@ -384,6 +389,7 @@ class ModelQExecutor : public ModeExecutor {
   double pinch_drag_[2] = {0.0, 0.0};  // learned lift of a full [0] / light [1] pinch from 3-4's hold, m
   double pinch_z0_ = 0.0;
   std::optional<double> pair_light_contact_;  // spool position where the last light 1-2 pinch stopped
+  Eigen::Quaterniond pair_light_q_ = Eigen::Quaterniond::Identity();  // object orientation then
   int64_t regrasps_ = 0;
   int64_t swings_ = 0;
   int64_t floor_stops_ = 0;

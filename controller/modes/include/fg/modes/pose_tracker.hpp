@@ -51,6 +51,9 @@ class PoseHistory {
 // Signed angle (rad, in (-pi, pi]) of the twist of rotation q about the unit axis a (swing-twist
 // decomposition): for q = Rz(a) the twist about z is a.
 double twist_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis);
+// Angle (rad, >= 0) of what is left of rotation q once its twist about the unit axis a is taken out (the
+// swing): 0 for any rotation about a.
+double swing_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis);
 // How far an object is from sitting square: the object axis (either sign) nearest to hand z, as a
 // hand-frame unit vector with z >= 0; its angle from hand z; and that tilt split into the rotations
 // about hand x and hand y that carry hand z onto it.
