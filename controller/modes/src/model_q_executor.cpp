@@ -428,22 +428,25 @@ void ModelQExecutor::plan_open_pair(bool to_preapproach) {
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
   Phase ph;
   ph.name = "1-2 open";
-  // Short of the last light pinch's stop, where the pre-approach waits: clear of the object if it has
-  // turned only about the pinch axle (x) since (its extent along x is then unchanged; 3-4 move it in y
-  // and z and turn it about x), and the placement starts sooner.
-  bool partial = to_preapproach && cfg_.pair_open_to_preapproach && cfg_.pair_preapproach > 0.0 &&
-                 pair_light_contact_.has_value() && have_pose();
-  if (partial) partial = swing_angle(orientation() * pair_light_q_.inverse(), Eigen::Vector3d::UnitX()) < 0.05;
-  ph.min_s = partial ? 0.1 : cfg_.pair_open_s;
   ph.max_s = 1.5;
   auto goal = std::make_shared<double>(cfg_.pair_open);
-  ph.enter = [this, goal, partial] {
-    *goal = partial ? std::max(cfg_.pair_open, *pair_light_contact_ - cfg_.pair_preapproach) : cfg_.pair_open;
-    if (partial && trace_) trace(fmt("1-2 open to the pre-approach (spool %.2f rad)", *goal));
+  auto partial = std::make_shared<bool>(false);
+  ph.enter = [this, goal, partial, to_preapproach] {
+    // Short of the last light pinch's stop, where the pre-approach waits: clear of the object if it has
+    // turned only about the pinch axle (x) since (its extent along x is then unchanged; 3-4 move it in y
+    // and z and turn it about x), and the placement starts sooner. Judged as 1-2 start to open (after
+    // 3-4's take, which may have turned it).
+    *partial = to_preapproach && cfg_.pair_open_to_preapproach && cfg_.pair_preapproach > 0.0 &&
+               pair_light_contact_.has_value() && have_pose() &&
+               swing_angle(orientation() * pair_light_q_.inverse(), Eigen::Vector3d::UnitX()) < 0.05;
+    *goal = *partial ? std::max(cfg_.pair_open, *pair_light_contact_ - cfg_.pair_preapproach) : cfg_.pair_open;
+    if (*partial && trace_) trace(fmt("1-2 open to the pre-approach (spool %.2f rad)", *goal));
     set_pair(*goal, cfg_.pair_current, cfg_.pair_speed);
   };
-  ph.tick = [this, goal] {
-    const bool open = motors_.position[kPair] < *goal + 0.08;
+  ph.tick = [this, goal, partial] {
+    // Fully open: at least pair_open_s, the time the fingers take to clear the object.
+    const double elapsed = 1e-6 * static_cast<double>(now_ - phase_start_);
+    const bool open = motors_.position[kPair] < *goal + 0.08 && (*partial || elapsed >= cfg_.pair_open_s);
     if (open) grasp_ = grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
     return open;
   };
