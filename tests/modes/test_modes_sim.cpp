@@ -373,6 +373,40 @@ TEST(ModesSim, DeepLoweringStopsAtTheGripFloorWithoutADrop) {
   EXPECT_GE(floor_stops, 1);  // the floor, not luck, kept it
 }
 
+// A z step down that stops at the grip floor regrips (1-2 pinch, 3-4 let go and take afresh, 1-2 open)
+// and goes on: the descent of the characterization's z block (20 mm down in one hold) ends deeper than
+// with no regrip (seeds 4 and 6: 6.1 and 6.3 mm below the start without, 8.5 and 9.2 with).
+TEST(ModesSim, LoweringRegripsAtTheGripFloorAndGoesOn) {
+  for (uint64_t seed : {4, 6}) {
+    double depth[2] = {0.0, 0.0};
+    for (int regrips : {0, 1}) {
+      RigConfig rc;
+      rc.seed = seed;
+      SimRig rig(rc);
+      GaitConfig gc;
+      gc.z_floor_regrips = regrips;
+      ModelQExecutor ex(rig.object_model(), gc);
+      int n = 0;
+      ex.set_trace([&n](const std::string& t) { n += t.find("at the grip floor: regrip") != std::string::npos; });
+      ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+      const double z0 = rig.sim().object_state().pose.position[2];
+      for (double dz : {0.005, 0.005, -0.005, -0.005, -0.005, -0.005}) {
+        const StepResult s = rig.act(ex, {Mode::kTransZ, dz});
+        ASSERT_EQ(s.status, Status::kDone) << "seed " << seed << ": " << s.failure;
+        ASSERT_FALSE(rig.sim().dropped()) << "seed " << seed << " regrips " << regrips;
+      }
+      depth[regrips] = rig.sim().object_state().pose.position[2] - z0;
+      EXPECT_GE(ex.floor_stops(), 1) << "seed " << seed;
+      EXPECT_EQ(n, regrips) << "seed " << seed;  // at most one regrip per step, and here one in all
+      rig.idle(ex, 1.0);
+      EXPECT_FALSE(rig.sim().dropped()) << "seed " << seed;
+    }
+    EXPECT_LT(depth[1], depth[0] - 0.0015) << "seed " << seed;
+    EXPECT_GT(depth[1], -0.011) << "seed " << seed;
+  }
+}
+
+
 TEST(ModesSim, BadInputsMidRunAreCountedAndTheGraspHolds) {
   Trial r(11);
   grasp(r);

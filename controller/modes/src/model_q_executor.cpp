@@ -168,6 +168,7 @@ void ModelQExecutor::start(Job job, int64_t utime, const PoseEstimate& pose, con
   measured_ = false;
   cycles_ = 0;
   progress_ = 0.0;
+  floor_stops_at_start_ = floor_stops_;
   if (have_pose()) {
     checkpoint_q_ = orientation();
     start_com_ = com();
@@ -1166,13 +1167,25 @@ bool ModelQExecutor::plan_next() {
     }
     case Job::kTransY:
     case Job::kTransZ: {
-      if (stage_ == 1) return false;
-      stage_ = 1;
-      if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
-      if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
       const bool y = job_ == Job::kTransY;
       const Eigen::Vector2d t(start_com_.y() + (y ? action_.magnitude : 0.0),
                               start_com_.z() + (y ? 0.0 : action_.magnitude));
+      if (stage_ > 0) {
+        // A lowering that stopped at the grip floor regrips (1-2 pinch, 3-4 let go and take afresh, 1-2
+        // open) and goes on: from a fresh take it slips further (z 10 mm down from 5.5-5.7 on 3 of 4
+        // seeds where one hold stopped short).
+        const bool short_at_floor = !y && floor_stops_ > floor_stops_at_start_ + (stage_ - 1) && have_pose() &&
+                                    com().z() - t.y() > 2.0 * cfg_.servo_tol;
+        if (!short_at_floor || stage_ > cfg_.z_floor_regrips) return false;
+        ++stage_;
+        if (trace_) trace(fmt("z: %.1f mm short at the grip floor: regrip %d", 1e3 * (com().z() - t.y()), stage_ - 1));
+        plan_close_pair(cfg_.pair_current, false);
+        plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+      } else {
+        stage_ = 1;
+      }
+      if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
+      if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
       plan_servo([t] { return t; }, y ? "y: move" : "z: move", cfg_.servo_tol, false, true);
       // The object stays in 3-4's hold: a 1-2 re-pinch would drag it up again (and the next rotation
       // starts with its own settle or placement anyway).

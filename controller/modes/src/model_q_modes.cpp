@@ -33,6 +33,9 @@ GaitConfig gait_for(const std::string& name) {
     // Its light takes grip below the cube's floor: at 0.13 A a z step stopped 2.2 mm down, at 0.06 A 3.4
     // mm; with no floor the first z -5 mm step ran away and dropped it (seed 1).
     g.slip_floor_current = 0.06;
+    // A regrip at that floor and a second descent from the fresh take ran away and dropped it (seed 1,
+    // the characterization's z block, 12 mm down).
+    g.z_floor_regrips = 0;
   }
   // The truck's placement by a controlled slip down 3-4's pads runs away at the tracker's latency (three
   // frames) and drops it before the first action; pinched where 3-4 hold it, it is grasped.

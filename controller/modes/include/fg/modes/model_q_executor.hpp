@@ -132,6 +132,9 @@ struct GaitConfig {
   double slip_floor_current = 0.13;
   double slip_floor_hold_s = 1.5;        // s at that floor without a new low: a translation ends there, short
   double slip_floor_progress = 0.0003;   // m: a new low (on the servo's check mean) at the floor
+  // A z step down that stopped at the grip floor regrips and goes on, up to this many times (1-2 pinch,
+  // 3-4 let go and take afresh, 1-2 open): the fresh take can slip further (the paper's "regripping").
+  int z_floor_regrips = 1;
   double servo_min_below_contact = 0.10;  // s never goes below contact - this (grip kept)
   // Geometry (hand frame), m.
   // The pads sit lower under a light pinch (the distal links curl less): one axle height per pinch.
@@ -393,6 +396,7 @@ class ModelQExecutor : public ModeExecutor {
   int64_t regrasps_ = 0;
   int64_t swings_ = 0;
   int64_t floor_stops_ = 0;
+  int64_t floor_stops_at_start_ = 0;  // floor_stops_ when the running job began
   InputRejects rejects_;
   std::function<void(const std::string&)> trace_;
   void trace(const std::string& what) const;
