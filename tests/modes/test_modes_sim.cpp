@@ -239,6 +239,42 @@ TEST(ModesSim, RollLandingOffSquareIsSquaredInThePinch) {
   EXPECT_LE(rig.sim().time() - t0, 8.0);
 }
 
+// The swing gain (landed / asked) is learned from where the object lands once 1-2 pinch fully again,
+// which is what the next swing's aim is judged by, not from where the swing first came to rest: a swing
+// can stall on the axle's static torsion short of under the axle (59-63 of 91-100 deg asked), and the
+// full re-pinch then carries it on by 25-30 deg; learning from the stall once dropped the gain to 0.79
+// and the next swings the other way overshot by 15 deg. Checked against truth, at the stack's latency.
+TEST(ModesSim, TheSwingGainIsLearnedFromTheLanding) {
+  RigConfig rc;
+  rc.seed = 16;
+  rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
+  SimRig rig(rc);
+  ModelQExecutor ex(rig.object_model(), GaitConfig{});
+  Eigen::Quaterniond q_start = Eigen::Quaterniond::Identity();
+  double learned = 0.0;
+  std::vector<double> learned_minus_truth;
+  ex.set_trace([&](const std::string& t) {
+    const Eigen::Quaterniond q = to_eigen(rig.sim().object_state().pose.orientation);
+    if (t.find("end roll: swing start") != std::string::npos) q_start = q;
+    const size_t g = t.find(": gain ->");
+    if (t.find("swing asked") != std::string::npos && g != std::string::npos) {
+      learned = std::stod(t.substr(t.rfind(' ', g - 1) + 1)) * kDeg;
+    }
+    if (t.find("end roll: landed after") != std::string::npos) {
+      learned_minus_truth.push_back(learned - twist_angle(q * q_start.inverse(), Eigen::Vector3d::UnitX()));
+    }
+  });
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  for (const double a : {90.0, 90.0, 90.0, -90.0, -90.0}) {
+    const StepResult s = rig.act(ex, {Mode::kRotX, a * kDeg});
+    ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  }
+  EXPECT_FALSE(rig.sim().dropped());
+  ASSERT_EQ(learned_minus_truth.size(), 5u);
+  // (Learned from the stall instead, the fourth swing here is 30 deg off where it landed.)
+  for (const double d : learned_minus_truth) EXPECT_LT(std::abs(d), 3.0 * kDeg);
+}
+
 // Before a swing, 1-2 open only to the pre-approach position (short of the last light pinch's stop)
 // while the object has turned only about the pinch axle since that pinch: the second swing of a 180 deg
 // roll. After a yaw they open fully again (the object has turned about z, so its extent along the axle

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 840, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 848, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -81,6 +81,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("roll_max_step", &g->roll_max_step, "");
   b.add("swing_gain", &g->swing_gain, "");
   b.add("swing_gain_learn_rate", &g->swing_gain_learn_rate, "");
+  b.add("swing_gain_from_landing", &g->swing_gain_from_landing, "");
   b.add("swing_radius_min", &g->swing_radius_min, "");
   b.add("swing_lower", &g->swing_lower, "");
   b.add("swing_timeout_s", &g->swing_timeout_s, "");

@@ -873,15 +873,7 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     repinch_z0_ = com().z();
     // The swing is a rotation about the pinch axle: its fixed point in the y-z plane is the axle.
     const double d = twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX());
-    if (std::abs(swing_asked_) > 0.17) {
-      const double ratio = std::clamp(d / swing_asked_, 0.6, 1.3);
-      swing_gain_ += cfg_.swing_gain_learn_rate * (ratio - swing_gain_);
-      swing_gain_ = std::clamp(swing_gain_, 0.7, 1.2);
-      if (trace_) {
-        trace(fmt("swing asked %.1f deg (aim %.1f, rho %.1f mm), got %.1f: gain -> %.2f", swing_asked_ * 180 / M_PI,
-                  swing_aim_ * 180 / M_PI, swing_rho_ * 1e3, d * 180 / M_PI, swing_gain_));
-      }
-    }
+    if (!cfg_.swing_gain_from_landing) learn_swing_gain(d, "got");
     if (std::abs(d) > 0.35) {
       Eigen::Matrix2d R;
       R << std::cos(d), -std::sin(d), std::sin(d), std::cos(d);
@@ -915,6 +907,27 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     return true;
   };
   phases_.push_back(std::move(lift));
+  Phase landed;
+  landed.name = "roll: landed";
+  landed.tick = [this] {
+    if (cfg_.swing_gain_from_landing) {
+      learn_swing_gain(twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX()), "landed");
+    }
+    return true;
+  };
+  phases_.push_back(std::move(landed));
+}
+
+void ModelQExecutor::learn_swing_gain(double turned, const char* what) {
+  // Only swings asked more than 10 deg teach the ratio.
+  if (std::abs(swing_asked_) <= 0.17) return;
+  const double ratio = std::clamp(turned / swing_asked_, 0.6, 1.3);
+  swing_gain_ += cfg_.swing_gain_learn_rate * (ratio - swing_gain_);
+  swing_gain_ = std::clamp(swing_gain_, 0.7, 1.2);
+  if (trace_) {
+    trace(fmt("swing asked %.1f deg (aim %.1f, rho %.1f mm), %s %.1f: gain -> %.2f", swing_asked_ * 180 / M_PI,
+              swing_aim_ * 180 / M_PI, swing_rho_ * 1e3, what, turned * 180 / M_PI, swing_gain_));
+  }
 }
 
 bool ModelQExecutor::plan_next_finger_roll() {

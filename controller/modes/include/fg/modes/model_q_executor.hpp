@@ -154,6 +154,11 @@ struct GaitConfig {
   double roll_max_step = 1.66;           // rad (95 deg) per swing
   double swing_gain = 0.93;              // landed / asked swing angle, first guess (learned)
   double swing_gain_learn_rate = 0.3;
+  // Learn the gain from where the object lands once 1-2 pinch fully again (what the next swing's aim is
+  // judged by), not from where the swing came to rest: a swing can stall on the axle's static torsion
+  // with the centre of mass within swing_rest_offset of under it (seen at 59-63 of 91-100 deg asked) and
+  // the full re-pinch then carries it on by 25-30 deg.
+  bool swing_gain_from_landing = true;
   double swing_radius_min = 0.003;       // m: closest the centre of mass is put to the axle
   bool swing_lower = true;               // always swing from swing_radius (lowering by controlled slip
                                          // when needed); false: from the depth it already hangs at
@@ -304,6 +309,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_mark_settled();  // a phase that records the settled state (centre of mass under the axle)
   void plan_yaw_regrasp();
   void plan_roll_cycle(double cycle_target);
+  void learn_swing_gain(double turned, const char* what);  // from a swing's turn (swing_asked_ known)
   void plan_palm_rezero();
   bool plan_next_finger_roll();
   bool plan_roll_correction(double rem);
