@@ -172,7 +172,8 @@ struct GaitConfig {
   // squares the tilt, 1-2 re-pinch under the centre of mass). The swing's landing scatters by several
   // degrees at the tracker's latency; the squaring is feedback.
   bool roll_correct = true;
-  double roll_correct_tol = 0.03;        // rad (1.7 deg; at 2.9 one mixed sequence of 8 ended 5.2 deg off)
+  double roll_correct_tol = 0.024;       // rad (1.4 deg; at 2.9 one mixed sequence of 8 ended 5.2 deg off,
+                                         // at 1.7 with the gain learned from the landing one of 23 ended 3.3)
   double roll_correct_band = 0.09;       // rad (5.2 deg)
   bool roll_correct_in_pinch = true;     // squared by 3-4 while 1-2 keep pinching (else by a settle)
   double roll_correct_square_tol = 0.02;   // rad (1.1 deg): tolerance of that squaring
