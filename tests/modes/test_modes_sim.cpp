@@ -260,7 +260,7 @@ TEST(ModesSim, TheSwingGainIsLearnedFromTheLanding) {
     if (t.find("swing asked") != std::string::npos && g != std::string::npos) {
       learned = std::stod(t.substr(t.rfind(' ', g - 1) + 1)) * kDeg;
     }
-    if (t.find("end roll: landed after") != std::string::npos) {
+    if (t.find("end roll: re-pinched after") != std::string::npos) {
       learned_minus_truth.push_back(learned - twist_angle(q * q_start.inverse(), Eigen::Vector3d::UnitX()));
     }
   });

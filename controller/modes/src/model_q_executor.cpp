@@ -904,18 +904,13 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     const double est = std::clamp(axle_light_z_ + l, cfg_.axle_z - cfg_.axle_learn_bound, cfg_.axle_z + cfg_.axle_learn_bound);
     axle_z_ += cfg_.axle_learn_rate * (est - axle_z_);
     if (trace_) trace(fmt("re-pinch lift %.2f mm -> full axle %.2f mm", 1e3 * l, 1e3 * axle_z_));
-    return true;
-  };
-  phases_.push_back(std::move(lift));
-  Phase landed;
-  landed.name = "roll: landed";
-  landed.tick = [this] {
+    // Where it landed, in the full pinch, is what the next swing's aim is judged by.
     if (cfg_.swing_gain_from_landing) {
       learn_swing_gain(twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX()), "landed");
     }
     return true;
   };
-  phases_.push_back(std::move(landed));
+  phases_.push_back(std::move(lift));
 }
 
 void ModelQExecutor::learn_swing_gain(double turned, const char* what) {
