@@ -34,14 +34,23 @@ struct Fixture {
   }
 };
 
-// A file of its own per test and process: ctest runs tests in parallel, and two suites may run at once.
-std::string write_file(const std::string& text) {
+// A file of its own per test and process (ctest runs tests in parallel, and two suites may run at once),
+// removed when the test is done with it.
+struct TempFile {
+  std::string path;
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() { std::remove(path.c_str()); }
+  operator const std::string&() const { return path; }
+};
+
+TempFile write_file(const std::string& text) {
   static int n = 0;
-  const std::string path = ::testing::TempDir() + "/fg_config_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
-                           std::to_string(::getpid()) + "_" + std::to_string(n++) + ".json";
+  std::string path = ::testing::TempDir() + "/fg_config_" +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                     std::to_string(::getpid()) + "_" + std::to_string(n++) + ".json";
   std::ofstream(path) << text;
-  return path;
+  return TempFile{path};
 }
 
 TEST(Config, DefaultsStandWithoutFileOrFlags) {

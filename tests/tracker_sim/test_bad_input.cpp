@@ -6,6 +6,7 @@
 #include "fg/tracker_sim/tracker.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -54,7 +55,8 @@ TEST(BadInput, CaptureRefusesANonRigidPose) {
 
 TEST(BadInput, MissingOrBrokenMeshes) {
   EXPECT_THROW(load_object("teapot", ""), std::runtime_error);
-  const std::filesystem::path empty_dir = std::filesystem::temp_directory_path() / "fg_tracker_no_assets";
+  const std::filesystem::path empty_dir =
+      std::filesystem::temp_directory_path() / ("fg_tracker_no_assets_" + std::to_string(::getpid()));
   std::filesystem::create_directories(empty_dir);
   try {
     load_object("cube", empty_dir.string());
@@ -79,6 +81,7 @@ TEST(BadInput, MissingOrBrokenMeshes) {
   nan.vertices[0].x() = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(validate_mesh(nan), std::invalid_argument);
   EXPECT_THROW(SyntheticD415(nan, D415Config{}, Eigen::Isometry3d::Identity(), 1), std::invalid_argument);
+  std::filesystem::remove_all(empty_dir);
 }
 
 TEST(BadInput, TrackerRejectsWrongFramesAndPoses) {
