@@ -72,8 +72,9 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("center_x", &c.center_x, "T_center x if not from the grasp, m");
   b.add("center_y", &c.center_y, "T_center y, m");
   b.add("center_z", &c.center_z, "T_center z, m");
-  b.add("pose_stale_ms", &c.pose_stale_ms, "stop when the newest pose is older, ms");
-  b.add("status_stale_ms", &c.status_stale_ms, "stop when the motor status is older, ms");
+  b.add("pose_stale_ms", &c.pose_stale_ms, "hold the grasp when the newest pose is older, ms");
+  b.add("status_stale_ms", &c.status_stale_ms, "hold the grasp when the motor status is older, ms");
+  b.add("stale_hold_ms", &c.stale_hold_ms, "stop when inputs stay stale this long, ms (0 = stop at once)");
   b.add("plan_timeout_ms", &c.plan_timeout_ms, "stop when no plan reply within, ms");
   b.add("settle_ms", &c.settle_ms, "wait after an action before measuring it, ms");
   b.add("drop_distance_mm", &c.drop_distance_mm, "estimate this far from T_center = dropped, mm");
@@ -130,6 +131,9 @@ void write_result(const std::string& out_dir, const Options& o, const controller
   j["n_regrasps"] = s.n_regrasps;
   j["n_recoveries"] = s.n_recoveries;
   j["overruns"] = overruns;
+  j["holds"] = ctl.holds();
+  j["hold_time_s"] = ctl.hold_time_s();
+  j["longest_hold_ms"] = ctl.longest_hold_ms();
   j["messages_rejected"] = rejected;
   j["seed"] = o.seed;
   j["config"] = config;
@@ -280,7 +284,7 @@ int do_main(int argc, char** argv) {
     if (now - last_progress >= std::chrono::seconds(1) || out.finished) {
       last_progress = now;
       std::fprintf(stderr, "progress phase=%s goal=%d/%zu err=%.1fdeg pos_err=%.1fmm actions=%lld t=%.1fs\n",
-                   controller::phase_name(ctl->phase()), out.status.goal_index + 1, goals.size(),
+                   controller::phase_name(out.status.phase), out.status.goal_index + 1, goals.size(),
                    out.status.err_rot_geodesic * 180.0 / M_PI, out.status.err_pos * 1e3,
                    static_cast<long long>(out.status.n_actions), (tick.utime - first_utime) * 1e-6);
       std::fflush(stderr);

@@ -147,7 +147,7 @@ bool validate(const fglcm::task_goal_t& m, std::string* why) {
 }
 
 bool validate(const fglcm::controller_status_t& m, std::string* why) {
-  if (m.phase < fglcm::controller_status_t::PHASE_WAITING || m.phase > fglcm::controller_status_t::PHASE_STOPPED)
+  if (m.phase < fglcm::controller_status_t::PHASE_WAITING || m.phase > fglcm::controller_status_t::PHASE_HOLDING)
     return fail(why, "unknown phase");
   if (!finite(m.sigma_r) || !finite(m.sigma_t) || !finite(m.last_plan_time_us)) return fail(why, "non-finite field");
   return true;

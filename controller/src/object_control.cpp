@@ -38,6 +38,7 @@ const char* phase_name(int8_t phase) {
     case CS::PHASE_TRANSLATE: return "translate";
     case CS::PHASE_DONE: return "done";
     case CS::PHASE_STOPPED: return "stopped";
+    case CS::PHASE_HOLDING: return "holding";
     default: return "?";
   }
 }
@@ -72,6 +73,9 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     throw std::invalid_argument("ObjectControl: degenerate_theta_deg must be in [0, 30]");
   if (cfg_.min_action_deg < 0 || cfg_.min_action_deg > cfg_.tau_r_deg)
     throw std::invalid_argument("ObjectControl: min_action_deg must be in [0, tau_r_deg]");
+  if (!(cfg_.pose_stale_ms > 0) || !(cfg_.status_stale_ms > 0) || !(cfg_.stale_hold_ms >= 0) ||
+      cfg_.stale_hold_ms > 10000)
+    throw std::invalid_argument("ObjectControl: pose_stale_ms and status_stale_ms must be > 0, stale_hold_ms in [0, 10000]");
   if (cfg_.no_progress_actions < 0 || !(cfg_.progress_deg >= 0) || cfg_.progress_deg > 45)
     throw std::invalid_argument("ObjectControl: no_progress_actions must be >= 0 and progress_deg in [0, 45]");
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
@@ -86,9 +90,15 @@ double ObjectControl::distance(const Eigen::Quaterniond& a, const Eigen::Quatern
 
 double& ObjectControl::sigma_for(modes::Mode m) { return m == modes::Mode::kRotX ? sigma_rx_ : sigma_rz_; }
 
+int64_t ObjectControl::exec_time(int64_t t) const {
+  int64_t held = old_holds_us_;
+  for (const Hold& h : recent_holds_) held += std::clamp<int64_t>(t - h.start, 0, h.end - h.start);
+  return t - held;
+}
+
 modes::PoseEstimate ObjectControl::to_pose(const fglcm::object_pose_t& p) const {
   modes::PoseEstimate e;
-  e.capture_utime = p.capture_utime;
+  e.capture_utime = exec_time(p.capture_utime);
   e.position = vec_from(p.position);
   e.orientation = quat_from_wxyz(p.orientation);
   e.quality = p.quality;
@@ -98,7 +108,7 @@ modes::PoseEstimate ObjectControl::to_pose(const fglcm::object_pose_t& p) const 
 
 modes::MotorStatus ObjectControl::to_motors(const fglcm::hand_status_t& s) const {
   modes::MotorStatus m;
-  m.utime = s.utime;
+  m.utime = exec_time(s.utime);
   for (int i = 0; i < modes::kNumMotors; ++i) {
     m.position[i] = s.present_position[i];
     m.velocity[i] = s.present_velocity[i];
@@ -136,10 +146,6 @@ bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
     return true;
   }
   const auto& st = *in.status;
-  if (started && (now - st.utime) * 1e-3 > cfg_.status_stale_ms) {
-    stop(CS::STOP_DRIVER_FAULT, fmt("motor status %.0f ms old", (now - st.utime) * 1e-3), out);
-    return false;
-  }
   if (st.driver_state == fglcm::hand_status_t::DRIVER_FAULT ||
       st.driver_state == fglcm::hand_status_t::DRIVER_TORQUE_OFF) {
     stop(CS::STOP_DRIVER_FAULT, std::string("driver reports ") +
@@ -162,17 +168,29 @@ bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
     }
     return true;
   }
-  const auto& p = *in.pose;
-  // Liveness by capture time of the newest arrival, not by the usable pose: the latter lags by the
-  // tracker's latency, so it would notice a dead tracker that much later.
-  const int64_t newest_capture = std::max(in.newest_capture_utime, p.capture_utime);
-  if ((now - newest_capture) * 1e-3 > cfg_.pose_stale_ms && (started || since_start_s > cfg_.startup_timeout_s)) {
-    stop(CS::STOP_STALE_POSE, fmt("newest pose is %.0f ms old (captured then)", (now - newest_capture) * 1e-3), out);
-    return false;
-  }
-  if (started && p.tracking_state != fglcm::object_pose_t::STATE_TRACKING) {
-    stop(CS::STOP_LOST_TRACK, "tracker lost the object", out);
-    return false;
+  std::string why;
+  int8_t reason = CS::STOP_NONE;
+  if (stale_inputs(in, &why, &reason)) {
+    if (!started || cfg_.stale_hold_ms <= 0) {
+      if (started || since_start_s > cfg_.startup_timeout_s) {
+        stop(reason, why, out);
+        return false;
+      }
+    } else {
+      if (hold_start_utime_ < 0) {
+        hold_start_utime_ = now;
+        ++n_holds_;
+        out->events.push_back("HOLD: " + why + ": holding the grasp, the action paused");
+      }
+      const double held_ms = (now - hold_start_utime_) * 1e-3;
+      if (held_ms > cfg_.stale_hold_ms) {
+        end_hold(now, nullptr);
+        stop(reason, why + fmt("; held the grasp %.0f ms waiting for it", held_ms), out);
+      }
+      return false;
+    }
+  } else if (hold_start_utime_ >= 0) {
+    end_hold(now, out);
   }
   if (phase_ != CS::PHASE_WAITING && phase_ != CS::PHASE_GRASPING && latest_) {
     const double d = (latest_->t - center_).norm();
@@ -190,6 +208,47 @@ bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
     return false;
   }
   return true;
+}
+
+bool ObjectControl::stale_inputs(const TickInput& in, std::string* why, int8_t* reason) const {
+  const int64_t now = in.now_utime;
+  const bool started = phase_ != CS::PHASE_WAITING;
+  // Liveness by capture time of the newest arrival, not by the usable pose: the latter lags by the
+  // tracker's latency, so it would notice a dead tracker that much later.
+  const int64_t newest_capture = std::max(in.newest_capture_utime, in.pose ? in.pose->capture_utime : 0);
+  if (in.pose && (now - newest_capture) * 1e-3 > cfg_.pose_stale_ms) {
+    *why = fmt("newest pose is %.0f ms old (captured then)", (now - newest_capture) * 1e-3);
+    *reason = CS::STOP_STALE_POSE;
+    return true;
+  }
+  if (started && in.pose && in.pose->tracking_state != fglcm::object_pose_t::STATE_TRACKING) {
+    *why = "tracker lost the object";
+    *reason = CS::STOP_LOST_TRACK;
+    return true;
+  }
+  if (started && in.status && (now - in.status->utime) * 1e-3 > cfg_.status_stale_ms) {
+    *why = fmt("motor status %.0f ms old", (now - in.status->utime) * 1e-3);
+    *reason = CS::STOP_DRIVER_FAULT;
+    return true;
+  }
+  return false;
+}
+
+void ObjectControl::end_hold(int64_t now, TickOutput* out) {
+  const int64_t held = now - hold_start_utime_;
+  recent_holds_.push_back(Hold{hold_start_utime_, now});
+  hold_start_utime_ = -1;
+  hold_time_total_us_ += held;
+  longest_hold_us_ = std::max(longest_hold_us_, held);
+  // Inputs are never seconds old, so holds that ended long ago are folded into one offset.
+  while (!recent_holds_.empty() && now - recent_holds_.front().end > 10000000) {
+    old_holds_us_ += recent_holds_.front().end - recent_holds_.front().start;
+    recent_holds_.erase(recent_holds_.begin());
+  }
+  if (out == nullptr) return;
+  out->events.push_back(fmt("inputs fresh again after %.0f ms: the action resumes", held * 1e-3));
+  // A plan reply that came during the hold was not read: plan again from the fresh estimate.
+  if (step_ == Step::kAwaitPlan) step_ = Step::kNeedPlan;
 }
 
 void ObjectControl::begin_goal(TickOutput* out) {
@@ -297,7 +356,7 @@ void ObjectControl::on_plan(const fglcm::plan_t& plan, const Estimate& est, cons
   before_action_ = est;
   active_mode_ = mode;
   ++n_actions_;
-  exec_->begin_action(action_, in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+  exec_->begin_action(action_, exec_time(in.now_utime), to_pose(*in.pose), to_motors(*in.status));
   step_ = Step::kActing;
   out->events.push_back(std::string("action ") + std::to_string(n_actions_) + ": " +
                         (mode == PT::MODE_ROT_Z   ? "yaw "
@@ -351,7 +410,7 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
       return;
     }
     case Step::kActing: {
-      const auto r = exec_->step(in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+      const auto r = exec_->step(exec_time(in.now_utime), to_pose(*in.pose), to_motors(*in.status));
       last_command_ = r.command;
       have_command_ = true;
       exec_phase_ = r.phase;
@@ -439,12 +498,12 @@ TickOutput ObjectControl::tick(const TickInput& in) {
     if (check_safety(in, &out)) {
       if (phase_ == CS::PHASE_WAITING && in.status && in.pose &&
           in.pose->tracking_state == fglcm::object_pose_t::STATE_TRACKING) {
-        exec_->begin_grasp(in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+        exec_->begin_grasp(exec_time(in.now_utime), to_pose(*in.pose), to_motors(*in.status));
         phase_ = CS::PHASE_GRASPING;
         out.events.push_back("grasping");
       }
       if (phase_ == CS::PHASE_GRASPING) {
-        const auto r = exec_->step(in.now_utime, to_pose(*in.pose), to_motors(*in.status));
+        const auto r = exec_->step(exec_time(in.now_utime), to_pose(*in.pose), to_motors(*in.status));
         last_command_ = r.command;
         have_command_ = true;
         exec_phase_ = r.phase;
@@ -480,7 +539,7 @@ void ObjectControl::fill_status(const TickInput& in, TickOutput* out) {
   auto& s = out->status;
   s.utime = in.now_utime;
   s.tick = tick_count_;
-  s.phase = phase_;
+  s.phase = holding() && phase_ != CS::PHASE_STOPPED ? CS::PHASE_HOLDING : phase_;
   s.active_mode = active_mode_;
   const Goal& goal = goals_[std::min(goal_index_, goals_.size() - 1)];
   if (latest_) {

@@ -130,6 +130,10 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
       smp.est_t = vec_from(poses[pose_i - 1].position);
     }
     smp.phase = st.phase;
+    if (st.phase == fglcm::controller_status_t::PHASE_HOLDING) {
+      if (prev_phase != st.phase) ++s.holds;
+      if (!s.samples.empty()) s.hold_time_s += smp.t - s.samples.back().t;
+    }
     smp.mode = st.active_mode;
     smp.goal_index = st.goal_index;
     s.samples.push_back(smp);

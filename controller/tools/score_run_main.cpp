@@ -91,6 +91,8 @@ int do_main(int argc, char** argv) {
   j["n_recoveries"] = s.n_recoveries;
   j["drops"] = s.dropped ? 1 : 0;
   j["overruns"] = s.overruns;
+  j["holds"] = s.holds;
+  j["hold_time_s"] = s.hold_time_s;
   std::string reason = result.value("reason", std::string("the controller wrote no result (killed or never started)"));
   if (controller_done && !success) {
     reason = s.dropped ? "dropped" : "final error " + std::to_string(s.final_err_deg) + " deg above the limit";

@@ -36,9 +36,15 @@ class FakeExecutor : public modes::ModeExecutor {
     ticks_left_ = 6;
     ++actions_;
   }
-  modes::StepResult step(int64_t, const modes::PoseEstimate&, const modes::MotorStatus&) override {
+  modes::StepResult step(int64_t utime, const modes::PoseEstimate& pose, const modes::MotorStatus& motors) override {
+    step_times.push_back(utime);
+    step_action.push_back(actions_);
+    // The executor's clock is one: nothing it is given is from its future.
+    EXPECT_LE(pose.capture_utime, utime);
+    EXPECT_LE(motors.utime, utime);
     modes::StepResult r;
     r.command.goal_position = {0.1, 0.2, 0.3, 0.0};
+    r.command.goal_position[3] = 1e-3 * static_cast<double>(step_times.size());  // a command that moves
     if (--ticks_left_ > 0) return r;
     r.status = modes::Status::kDone;
     if (action_.mode == modes::Mode::kRotZ) {
@@ -59,6 +65,9 @@ class FakeExecutor : public modes::ModeExecutor {
   modes::MotorCommand hold(const modes::MotorStatus&) const override { return {}; }
   int64_t regrasps() const override { return regrasps_; }
   int actions_ = 0;
+  std::vector<int64_t> step_times;  // the utime of every step() call
+  std::vector<int> step_action;     // and the action it stepped (0: the grasp)
+  bool acting() const { return action_.mode != modes::Mode::kNone && ticks_left_ > 1; }
 
  private:
   World* w_;
@@ -80,7 +89,9 @@ struct Harness {
   std::optional<fglcm::plan_t> reply;
   int64_t now = 0;
   bool tracker_alive = true;
+  bool driver_alive = true;
   bool planner_alive = true;
+  int64_t status_utime = 0;
   std::vector<std::string> events;
 
   Harness(std::vector<controller::Goal> goals, controller::ControlConfig cfg = {}, double eff = 0.8,
@@ -89,9 +100,10 @@ struct Harness {
     exec = e.get();
     dut = std::make_unique<controller::ObjectControl>(cfg, std::move(goals), std::move(e));
   }
-  fglcm::hand_status_t status() const {
+  fglcm::hand_status_t status() {
+    if (driver_alive) status_utime = now;
     fglcm::hand_status_t s{};
-    s.utime = now;
+    s.utime = status_utime;
     s.driver_state = fglcm::hand_status_t::DRIVER_OK;
     return s;
   }
@@ -221,20 +233,87 @@ TEST(ObjectControl, FlipsAndTurnsWithoutYawingBackAndForth) {
   }
 }
 
-TEST(ObjectControl, StopsOnAStalePoseWithinOneHundredMilliseconds) {
+TEST(ObjectControl, HoldsWithinOneHundredMillisecondsOfAStalePoseAndStopsIfItStaysStale) {
   Harness h({controller::parse_orientation_goal("B")});
   for (int i = 0; i < 120; ++i) h.tick();  // grasped and acting
   ASSERT_NE(h.dut->phase(), CS::PHASE_STOPPED);
   h.tracker_alive = false;  // right after a capture: the worst case; what was in flight still arrives
   const int64_t killed = h.now;
+  controller::TickOutput out;
+  while (!(out = h.tick()).finished && out.status.phase != CS::PHASE_HOLDING && h.now - killed < 1000000) {
+  }
+  ASSERT_EQ(out.status.phase, CS::PHASE_HOLDING) << h.log();
+  EXPECT_LE(h.now - killed, 100000) << "held after " << (h.now - killed) / 1000 << " ms";
+  EXPECT_NE(h.log().find("HOLD: newest pose is"), std::string::npos) << h.log();
+  // From the hold on no motion is commanded: the command stands, through the stop.
+  const auto held = out.command.goal_position;
+  while (!(out = h.tick()).finished && h.now - killed < 2000000) EXPECT_EQ(out.command.goal_position, held);
+  EXPECT_EQ(h.dut->stop_reason(), CS::STOP_STALE_POSE) << h.log();
+  EXPECT_LE(h.now - killed, 100000 + 500000 + 16667) << "stopped after " << (h.now - killed) / 1000 << " ms";
+  EXPECT_GE(h.now - killed, 500000) << "stopped after " << (h.now - killed) / 1000 << " ms";
+  EXPECT_NE(h.dut->stop_text().find("held the grasp"), std::string::npos) << h.dut->stop_text();
+  EXPECT_EQ(h.tick().command.goal_position, held);
+  EXPECT_EQ(h.dut->holds(), 1);
+}
+
+TEST(ObjectControl, WithNoHoldTimeAStalePoseStopsAtOnce) {
+  controller::ControlConfig cfg;
+  cfg.stale_hold_ms = 0.0;
+  Harness h({controller::parse_orientation_goal("B")}, cfg);
+  for (int i = 0; i < 120; ++i) h.tick();
+  ASSERT_NE(h.dut->phase(), CS::PHASE_STOPPED);
+  h.tracker_alive = false;
+  const int64_t killed = h.now;
   while (!h.tick().finished && h.now - killed < 1000000) {
   }
   EXPECT_EQ(h.dut->stop_reason(), CS::STOP_STALE_POSE) << h.log();
   EXPECT_LE(h.now - killed, 100000) << "stopped after " << (h.now - killed) / 1000 << " ms";
-  // After the stop the command no longer changes: no motion is commanded.
-  const auto a = h.tick().command.goal_position;
-  const auto b = h.tick().command.goal_position;
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(h.dut->holds(), 0);
+}
+
+// The whole machine stalls (every process, as a loaded VM does): no pose and no motor status for 8 ticks,
+// several times, during actions. Each stall is held, the paused action resumes where it paused (its clock
+// does not jump by the hold), and the task completes.
+TEST(ObjectControl, RidesOutStallsOfTheWholeMachine) {
+  Harness h(controller::parse_face_sequence("F,A,B,C,D,E,F"));
+  for (int stall = 0; stall < 3; ++stall) {
+    // Into an action: the fake executor's actions last 6 ticks.
+    for (int i = 0; i < 2000 && !h.exec->acting(); ++i) h.tick();
+    ASSERT_TRUE(h.exec->acting()) << h.log();
+    h.tracker_alive = h.driver_alive = false;
+    for (int i = 0; i < 8; ++i) h.tick();
+    h.tracker_alive = h.driver_alive = true;
+    for (int i = 0; i < 40; ++i) h.tick();
+  }
+  ASSERT_TRUE(h.run(20000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_EQ(h.dut->goals_reached(), 7);
+  EXPECT_EQ(h.dut->holds(), 3) << h.log();
+  EXPECT_GT(h.dut->longest_hold_ms(), 20.0);
+  EXPECT_LT(h.dut->longest_hold_ms(), 8 * 16.7);
+  EXPECT_NE(h.log().find("the action resumes"), std::string::npos) << h.log();
+  // Within an action the executor's clock moved on by a tick per step, never by a hold.
+  const auto& t = h.exec->step_times;
+  int64_t longest = 0;
+  for (size_t i = 1; i < t.size(); ++i) {
+    if (h.exec->step_action[i] == h.exec->step_action[i - 1]) longest = std::max(longest, t[i] - t[i - 1]);
+  }
+  EXPECT_LE(longest, 16667 + 1000) << "the executor's clock jumped " << longest / 1000 << " ms";
+}
+
+TEST(ObjectControl, StopsWhenTheMotorStatusStaysStale) {
+  Harness h({controller::parse_orientation_goal("B")});
+  for (int i = 0; i < 120; ++i) h.tick();
+  ASSERT_NE(h.dut->phase(), CS::PHASE_STOPPED);
+  h.driver_alive = false;
+  const int64_t silent = h.now;
+  controller::TickOutput out;
+  bool held = false;
+  while (!(out = h.tick()).finished && h.now - silent < 2000000) held = held || out.status.phase == CS::PHASE_HOLDING;
+  EXPECT_TRUE(held) << h.log();
+  EXPECT_EQ(h.dut->stop_reason(), CS::STOP_DRIVER_FAULT) << h.log();
+  EXPECT_NE(h.dut->stop_text().find("motor status"), std::string::npos) << h.dut->stop_text();
+  EXPECT_LE(h.now - silent, 100000 + 500000 + 2 * 16667);
 }
 
 // A goal the modes cannot reach (here every action comes undone): the controller stops and says so instead
@@ -276,16 +355,25 @@ TEST(ObjectControl, StopsOnPlannerSilenceLostTrackAndDriverFault) {
   {
     Harness h({controller::parse_orientation_goal("B")});
     for (int i = 0; i < 60; ++i) h.tick();
-    controller::TickInput in;
-    in.now_utime = h.now + 16667;
-    fglcm::object_pose_t lost = *h.newest;
-    lost.utime = in.now_utime;
-    lost.tracking_state = fglcm::object_pose_t::STATE_LOST;
-    in.pose = lost;
-    in.status = h.status();
-    in.status->utime = in.now_utime;
-    EXPECT_TRUE(h.dut->tick(in).finished);
+    // A lost track holds the grasp while the tracker re-acquires; if it does not within stale_hold_ms, stop.
+    const int64_t lost_at = h.now;
+    bool held = false;
+    for (int i = 0; i < 60; ++i) {
+      controller::TickInput in;
+      in.now_utime = h.now += 16667;
+      fglcm::object_pose_t lost = *h.newest;
+      lost.utime = lost.capture_utime = in.now_utime;
+      lost.tracking_state = fglcm::object_pose_t::STATE_LOST;
+      in.pose = lost;
+      in.status = h.status();
+      const auto out = h.dut->tick(in);
+      held = held || out.status.phase == CS::PHASE_HOLDING;
+      if (out.finished) break;
+    }
+    EXPECT_TRUE(held);
     EXPECT_EQ(h.dut->stop_reason(), CS::STOP_LOST_TRACK);
+    EXPECT_GE(h.now - lost_at, 500000);
+    EXPECT_LE(h.now - lost_at, 500000 + 2 * 16667);
   }
   {
     Harness h({controller::parse_orientation_goal("B")});

@@ -63,6 +63,8 @@ TEST(Scoring, ScoresASyntheticRun) {
       st.utime = t;
       st.phase = k < 30 ? fglcm::controller_status_t::PHASE_GRASPING
                         : (k < 540 ? fglcm::controller_status_t::PHASE_ORIENT : fglcm::controller_status_t::PHASE_DONE);
+      // Two holds on stale inputs, of 6 and 9 ticks.
+      if ((k >= 100 && k < 106) || (k >= 200 && k < 209)) st.phase = fglcm::controller_status_t::PHASE_HOLDING;
       st.active_mode = (k / 60) % 2 ? fglcm::plan_t::MODE_ROT_Z : fglcm::plan_t::MODE_ROT_X;
       st.n_actions = k / 30;
       write(log, channels::kControllerStatus, 1700000000000000 + t / 4, st);  // logged at 4x real time
@@ -82,9 +84,12 @@ TEST(Scoring, ScoresASyntheticRun) {
   EXPECT_NEAR(s.final_pos_err_mm, 1.0 - 30.0 / 480.0, 0.05);  // drift since the grasp ended
   EXPECT_FALSE(s.dropped);
   EXPECT_EQ(s.n_actions, 20);
+  EXPECT_EQ(s.holds, 2);
+  EXPECT_NEAR(s.hold_time_s, 15 * 0.016667, 1e-3);
   EXPECT_TRUE(controller::plot_trajectory(s, dir + "/trajectory.png", "synthetic"));
   EXPECT_TRUE(controller::write_trajectory_csv(s, dir + "/trajectory.csv"));
   EXPECT_GT(std::filesystem::file_size(dir + "/trajectory.png"), 10000u);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Scoring, AMissingLogIsAClearError) {

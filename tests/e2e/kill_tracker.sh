@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Killing the tracker mid-run (real time) makes the controller stop commanding motion within 100 ms and
-# say why. Measured in wall time: from just before the kill to the timestamp of the controller's STOP
-# line (both UTC, millisecond resolution), so the figure is an upper bound.
+# Killing the tracker mid-run (real time) makes the controller stop commanding motion within 100 ms (it
+# holds the grasp) and say why, then stop the task once the pose has stayed stale for stale_hold_ms.
+# Measured in wall time: from just before the kill to the timestamps of the controller's HOLD and STOP
+# lines (both UTC, millisecond resolution), so the figures are upper bounds.
 set -u
 root="$1"; build="$2"
 out=$(mktemp -d)
@@ -19,13 +20,24 @@ sleep 1
 kill_ms=$(date -u +%s%3N)
 pkill -KILL -f "tracker_sim --lcm-url udpm://239.255.76.74:$port" || { echo "no tracker to kill"; kill $launch; exit 1; }
 wait $launch
-line=$(grep "STOP (stale_pose)" "$out/controller.log")
-echo "controller: $line"
-[ -n "$line" ] || { echo "the controller did not stop on a stale pose"; tail -20 "$out/controller.log"; exit 1; }
-stop_ms=$(date -u -d "$(date -u -d "@$((kill_ms / 1000))" +%F) ${line%% *}" +%s%3N)
-[ "$stop_ms" -lt "$kill_ms" ] && [ $((kill_ms - stop_ms)) -gt 43200000 ] && stop_ms=$((stop_ms + 86400000))  # past midnight
-age=$((stop_ms - kill_ms))
+# Time of a controller log line (HH:MM:SS.mmm, UTC) in ms since the epoch, on the kill's day.
+line_ms() {
+  local ms
+  ms=$(date -u -d "$(date -u -d "@$((kill_ms / 1000))" +%F) ${1%% *}" +%s%3N)
+  [ "$ms" -lt "$kill_ms" ] && [ $((kill_ms - ms)) -gt 43200000 ] && ms=$((ms + 86400000))  # past midnight
+  echo "$ms"
+}
+hold=$(grep -m1 "HOLD: newest pose" "$out/controller.log")
+stop=$(grep "STOP (stale_pose)" "$out/controller.log")
+echo "controller: $hold"
+echo "controller: $stop"
+[ -n "$hold" ] || { echo "the controller did not hold on a stale pose"; tail -20 "$out/controller.log"; exit 1; }
+[ -n "$stop" ] || { echo "the controller did not stop on a stale pose"; tail -20 "$out/controller.log"; exit 1; }
+hold_age=$(($(line_ms "$hold") - kill_ms))
+stop_age=$(($(line_ms "$stop") - kill_ms))
 grep -q '"reason": "stale_pose' "$out/controller_result.json" || { echo "no stale_pose reason in the result"; exit 1; }
-if [ "$age" -gt 100 ]; then echo "stopped $age ms after the kill: more than 100 ms"; exit 1; fi
+# The hold stops commanding motion; the stop follows when the pose stays stale (stale_hold_ms, 500 ms).
+if [ "$hold_age" -gt 100 ]; then echo "held $hold_age ms after the kill: more than 100 ms"; exit 1; fi
+if [ "$stop_age" -gt 700 ]; then echo "stopped $stop_age ms after the kill: more than 700 ms"; exit 1; fi
 rm -rf "$out"
-echo "stopped $age ms after the tracker was killed"
+echo "held the grasp $hold_age ms and stopped $stop_age ms after the tracker was killed"

@@ -60,11 +60,17 @@ struct ControlConfig {
   double sigma_t_mm = 2.0;          // translation step sigma_T, mm
   bool center_from_grasp = true;    // T_center = the object's position after the initial grasp
   double center_x = 0.0, center_y = 0.0, center_z = -0.1;  // T_center if not from the grasp, m
-  // No pose captured within this long has arrived: the tracker is silent, stop. 70 ms rides out three
-  // missed frames (at 60 Hz the fourth is captured 66.7 ms after the last one) and, with a tick every
-  // 16.7 ms, stops within 87 ms of the tracker's death (measured: 67-84 ms, tests/e2e/kill_tracker.sh).
+  // Stale inputs hold first, then stop. No pose captured within pose_stale_ms has arrived, the tracker
+  // reports a lost track, or the newest motor status is older than status_stale_ms: the controller stops
+  // commanding motion at once (the last command stands, so the grasp force stays; the action is paused;
+  // PHASE_HOLDING) and resumes the paused action when the inputs are fresh again. Stale for longer than
+  // stale_hold_ms in all: it stops (STOP_STALE_POSE, STOP_LOST_TRACK or STOP_DRIVER_FAULT). 70 ms rides out three missed frames (at 60 Hz the fourth is captured 66.7 ms
+  // after the last one) and, with a tick every 16.7 ms, holds within 87 ms of the tracker's death
+  // (tests/e2e/kill_tracker.sh). The hold rides out a stall of the whole machine: a 2-core VM was seen to
+  // stop every process for 57-95 ms, which, as an immediate stop, ended a real-time run.
   double pose_stale_ms = 70.0;
-  double status_stale_ms = 100.0;   // a motor status older than this stops the controller
+  double status_stale_ms = 100.0;
+  double stale_hold_ms = 500.0;     // 0 = stop at once on stale inputs
   double plan_timeout_ms = 500.0;   // no plan reply within this stops the controller
   double settle_ms = 100.0;         // after an action, wait for a pose captured this much later
   double drop_distance_mm = 35.0;   // estimate this far from T_center = the object left the grasp
@@ -112,6 +118,11 @@ class ObjectControl {
   // Goals reached so far (a sequence counts each).
   int goals_reached() const { return goals_reached_; }
   const fglcm::controller_status_t& last_status() const { return status_; }
+  // Holds on stale inputs: whether one is on, how many began, their total and longest length.
+  bool holding() const { return hold_start_utime_ >= 0; }
+  int64_t holds() const { return n_holds_; }
+  double hold_time_s() const { return hold_time_total_us_ * 1e-6; }
+  double longest_hold_ms() const { return longest_hold_us_ * 1e-3; }
   double plan_time_total_s() const { return plan_time_total_us_ * 1e-6; }
   int64_t plan_replies() const { return plan_replies_; }
 
@@ -128,6 +139,12 @@ class ObjectControl {
 
   void stop(int8_t reason, const std::string& text, TickOutput* out);
   bool check_safety(const TickInput& in, TickOutput* out);
+  // Stale or lost pose, or stale motor status (once started): why, and the stop reason if it lasts.
+  bool stale_inputs(const TickInput& in, std::string* why, int8_t* reason) const;
+  void end_hold(int64_t now, TickOutput* out);
+  // The mode executor's clock: stack time with the holds taken out, so a paused action resumes where it
+  // paused (its ramps and waits do not jump by the hold). Monotonic; a time inside a hold maps to its start.
+  int64_t exec_time(int64_t t) const;
   void run_phase(const TickInput& in, const Estimate& est, TickOutput* out);
   void begin_goal(TickOutput* out);
   void request_plan(const Estimate& est, bool translation, const Eigen::Vector3d& target, TickOutput* out);
@@ -168,6 +185,13 @@ class ObjectControl {
   bool have_command_ = false;
   fglcm::controller_status_t status_{};
   int64_t tick_count_ = 0;
+  struct Hold {
+    int64_t start, end;
+  };
+  int64_t hold_start_utime_ = -1;   // the open hold's start, -1 if none
+  std::vector<Hold> recent_holds_;  // closed holds of the last seconds, oldest first
+  int64_t old_holds_us_ = 0;        // total of the closed holds before those
+  int64_t n_holds_ = 0, hold_time_total_us_ = 0, longest_hold_us_ = 0;
 };
 
 // dist_R (the paper's roll/pitch/yaw distance) and the geodesic angle, rad.

@@ -45,6 +45,8 @@ struct Score {
   bool dropped = false;             // truth says the object fell
   int64_t n_truth = 0, n_poses = 0, n_status = 0;
   int64_t n_actions = 0, n_regrasps = 0, n_recoveries = 0, overruns = 0;
+  int64_t holds = 0;                // holds on stale inputs (PHASE_HOLDING entered), count
+  double hold_time_s = 0.0;         // stack time spent in them, s
   int8_t last_phase = 0, stop_reason = 0;
 };
 
