@@ -136,6 +136,43 @@ TEST(Tracker, LosesTrackWhenHiddenAndReinitialises) {
   EXPECT_LT(r.err_deg.back(), 2.0);
 }
 
+// A stalled machine or camera drops frames: the prediction must carry the last motion over the time that
+// actually passed. At 180 deg/s, 6 frames (100 ms) dropped every second; predicting one frame's motion
+// instead lost the track at the first drops.
+TEST(Tracker, KeepsTheTrackThroughDroppedFrames) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+  for (const uint64_t seed : {1u, 3u}) {
+    SyntheticD415 camera(cube, D415Config{}, T_H_C, seed);
+    PoseTracker dut(cube, camera.intrinsics(), T_H_C);
+    MotionConfig mc;
+    mc.segment_s = 2.0;
+    ScriptedMotion motion(seed, cube.bounding_radius(), mc);
+    dut.initialize(motion.at(0).object_pose_H);
+    RgbdFrame frame;
+    int lost = 0, drops = 0;
+    double worst_after_drop = 0.0;
+    for (int k = 0; k < 480; ++k) {
+      bool after_drop = false;
+      if (k > 0 && k % 60 == 0) {
+        k += 6;
+        ++drops;
+        after_drop = true;
+      }
+      const SceneTruth truth = motion.at(k);
+      const int64_t t = 1000000 + static_cast<int64_t>(std::llround(k * 1e6 / 60.0));
+      camera.capture(truth, dut.requested_roi(t), frame);
+      frame.capture_utime = t;
+      const TrackResult r = dut.update(frame);
+      if (k >= 10 && r.state != TrackState::kTracking) ++lost;  // locked on within the first frames
+      if (after_drop) worst_after_drop = std::max(worst_after_drop, angle_deg(r.pose_H.linear(), truth.object_pose_H.linear()));
+    }
+    EXPECT_EQ(drops, 7);
+    EXPECT_EQ(lost, 0) << "seed " << seed;
+    EXPECT_LT(worst_after_drop, 5.0) << "seed " << seed;
+  }
+}
+
 TEST(Tracker, RecoversFromABadPrior) {
   // Start 8 mm and 35 deg off: the re-initialisation search must still lock on the right pose.
   const ObjectMesh cube = make_lettered_cube(0.05);

@@ -96,6 +96,11 @@ int do_main(int argc, char** argv) {
   double segment_s = 10.0;
   app.add_option("--segment-s", segment_s, "seconds per full turn of the scripted motion (10 = 36 deg/s; 0.5 = 720 deg/s, a swing)")
       ->check(CLI::Range(0.1, 1000.0));
+  int drop_every = 0, drop_frames = 0;
+  app.add_option("--drop-every", drop_every,
+                 "drop frames every this many frames, as a stalled machine or camera does; 0 = never (count)")
+      ->check(CLI::Range(0, 1000000));
+  app.add_option("--drop-frames", drop_frames, "frames dropped each time (count)")->check(CLI::Range(0, 1000));
   app.add_flag("--unknown-orientation", unknown_orientation,
                "start from a position prior only (search SO(3)) instead of a pose 3 mm / 5 deg off");
   try {
@@ -161,7 +166,18 @@ int do_main(int argc, char** argv) {
   TrackState prev = TrackState::kInitializing;
   fg::tracker_sim::RgbdFrame frame;
   using clock = std::chrono::steady_clock;
+  // After each drop: the error of the first frame and the largest of the first five (tracked frames).
+  int64_t drops = 0;
+  int since_drop = -1;
+  std::vector<double> after_drop_deg, after_drop_mm;
+  double after_drop_max_deg = 0.0, after_drop_max_mm = 0.0;
   for (int k = 0; k < frames; ++k) {
+    if (drop_every > 0 && drop_frames > 0 && k > 0 && k % drop_every == 0) {
+      k += drop_frames;  // not captured
+      ++drops;
+      since_drop = 0;
+      if (k >= frames) break;
+    }
     fg::tracker_sim::SceneTruth truth = motion.at(k);
     if (inject_bad_every > 0 && k > 0 && k % inject_bad_every == 0) {
       // Alternate a NaN pose and a pose far off camera: both must be rejected and counted, the track kept.
@@ -183,7 +199,10 @@ int do_main(int argc, char** argv) {
     }
     const auto t0 = clock::now();
     const double c0 = thread_cpu_ms();
-    camera.capture(truth, tracker.requested_roi(), frame);
+    // Frames carry their capture time (60 Hz), as the tracker process's do.
+    const int64_t capture_utime = 1000000 + static_cast<int64_t>(std::llround(k * 1e6 / 60.0));
+    camera.capture(truth, tracker.requested_roi(capture_utime), frame);
+    frame.capture_utime = capture_utime;
     const double c1 = thread_cpu_ms();
     const fg::tracker_sim::TrackResult r = tracker.update(frame);
     const double c2 = thread_cpu_ms();
@@ -205,6 +224,15 @@ int do_main(int argc, char** argv) {
       err_deg.push_back(std::acos(std::clamp((dR.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI);
       occluded_samples += r.n_occluded;
       total_samples += r.n_samples;
+      if (since_drop >= 0) {
+        if (since_drop == 0) {
+          after_drop_deg.push_back(err_deg.back());
+          after_drop_mm.push_back(err_mm.back());
+        }
+        after_drop_max_deg = std::max(after_drop_max_deg, err_deg.back());
+        after_drop_max_mm = std::max(after_drop_max_mm, err_mm.back());
+        if (++since_drop >= 5) since_drop = -1;
+      }
     }
     prev = r.state;
     if (verbose) {
@@ -248,6 +276,12 @@ int do_main(int argc, char** argv) {
               object.c_str(), frames, static_cast<unsigned long long>(seed), static_cast<long long>(init_frames),
               static_cast<long long>(loss_events), static_cast<long long>(rejected), occ_pct, mean(render_ms),
               percentile(cpu_ms, 0.95), mean(wall_ms), mesh.triangles.size());
+  if (drops > 0) {
+    std::printf("drops=%lld dropped_frames=%d after_drop_mean_deg=%.3f after_drop_mean_mm=%.3f after_drop_max_deg=%.3f "
+                "after_drop_max_mm=%.3f (first frame after a drop; max over its first five)\n",
+                static_cast<long long>(drops), drop_frames, mean(after_drop_deg), mean(after_drop_mm),
+                after_drop_max_deg, after_drop_max_mm);
+  }
   std::printf("median_mm=%.3f median_deg=%.3f p95_mm=%.3f p95_deg=%.3f mean_ms=%.3f lost=%lld\n",
               percentile(err_mm, 0.5), percentile(err_deg, 0.5), percentile(err_mm, 0.95), percentile(err_deg, 0.95),
               mean(cpu_ms), static_cast<long long>(locked ? lost_frames : frames));

@@ -154,7 +154,9 @@ void PoseTracker::initialize(const Eigen::Isometry3d& prior_pose_H) {
   if (!is_rigid(prior_pose_H)) throw std::invalid_argument("tracker: prior pose is not a rigid transform");
   anchor_C_ = T_C_H_ * prior_pose_H;
   estimate_C_ = anchor_C_;
+  estimate_utime_ = 0;
   velocity_C_ = Eigen::Isometry3d::Identity();
+  velocity_span_us_ = 0;
   state_ = TrackState::kInitializing;
   initialized_ = true;
   have_candidate_ = false;
@@ -166,12 +168,30 @@ void PoseTracker::initialize(const Eigen::Isometry3d& prior_pose_H) {
   bad_frames_ = 0;
 }
 
-cv::Rect PoseTracker::requested_roi() const {
+double PoseTracker::prediction_spans(int64_t t) const {
+  if (t <= 0 || estimate_utime_ <= 0 || velocity_span_us_ <= 0) return 1.0;
+  const double spans = static_cast<double>(t - estimate_utime_) / static_cast<double>(velocity_span_us_);
+  return std::clamp(spans, 0.0, cfg_.max_prediction_spans);
+}
+
+Eigen::Isometry3d PoseTracker::predict(double k) const {
+  if (!(k > 0)) return estimate_C_;
+  const Eigen::AngleAxisd aa(velocity_C_.linear());
+  Eigen::Isometry3d v = Eigen::Isometry3d::Identity();
+  v.linear() = Eigen::AngleAxisd(aa.angle() * k, aa.axis()).toRotationMatrix();
+  // Rotate about the object's centre, then translate.
+  const Eigen::Vector3d c = estimate_C_.translation();
+  const Eigen::Vector3d dc = (velocity_C_ * c) - c;
+  v.translation() = c + k * dc - v.linear() * c;
+  return v * estimate_C_;
+}
+
+cv::Rect PoseTracker::requested_roi(int64_t capture_utime) const {
   if (!initialized_) return cam_.full();
   if (state_ == TrackState::kTracking) {
     // The predicted silhouette's bounding box (from the mesh's vertices) plus a margin: about a third of the
     // bounding sphere's square for a cube, and both camera and tracker cost scale with it.
-    const Eigen::Isometry3d pred = velocity_C_ * estimate_C_;
+    const Eigen::Isometry3d pred = predict(prediction_spans(capture_utime));
     const Eigen::Isometry3f T = pred.cast<float>();
     float x0 = 1e9F, y0 = 1e9F, x1 = -1e9F, y1 = -1e9F;
     for (const Eigen::Vector3f& v : roi_vertices_) {
@@ -515,26 +535,21 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
   prepare_observation(frame);
 
   if (state_ == TrackState::kTracking) {
-    Eigen::Isometry3d pred = estimate_C_;
-    if (cfg_.velocity_gain > 0) {
-      Eigen::AngleAxisd aa(velocity_C_.linear());
-      Eigen::Isometry3d v = Eigen::Isometry3d::Identity();
-      v.linear() = Eigen::AngleAxisd(aa.angle() * cfg_.velocity_gain, aa.axis()).toRotationMatrix();
-      // Rotate about the object's centre, then translate.
-      const Eigen::Vector3d c = estimate_C_.translation();
-      const Eigen::Vector3d dc = (velocity_C_ * c) - c;
-      v.translation() = c + cfg_.velocity_gain * dc - v.linear() * c;
-      pred = v * estimate_C_;
-    }
+    const double spans = prediction_spans(frame.capture_utime);
+    const Eigen::Isometry3d pred = predict(cfg_.velocity_gain * spans);
     const Registration r = register_pose(pred, cfg_.iterations, false, frame);
     const Eigen::Isometry3d delta = r.T_C_O * estimate_C_.inverse();
     const double step_m = (r.T_C_O.translation() - estimate_C_.translation()).norm();
     const double step_deg = rotation_angle(delta.linear()) * 180.0 / M_PI;
-    const bool bad = r.quality < cfg_.lost_quality || r.n_inliers < cfg_.min_inliers || step_m > cfg_.max_step_m ||
-                     step_deg > cfg_.max_step_deg;
+    // The step limits are per span: a frame after a gap may have moved that many spans' worth.
+    const double widen = std::max(1.0, spans);
+    const bool bad = r.quality < cfg_.lost_quality || r.n_inliers < cfg_.min_inliers ||
+                     step_m > cfg_.max_step_m * widen || step_deg > cfg_.max_step_deg * widen;
     if (!bad) {
       velocity_C_ = delta;
+      velocity_span_us_ = frame.capture_utime > 0 && estimate_utime_ > 0 ? frame.capture_utime - estimate_utime_ : 0;
       estimate_C_ = r.T_C_O;
+      estimate_utime_ = frame.capture_utime;
       bad_frames_ = 0;
       return make_result(r, true);
     }
@@ -599,7 +614,9 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
     state_ = TrackState::kTracking;
     global_search_ = false;
     estimate_C_ = best.T_C_O;
+    estimate_utime_ = frame.capture_utime;
     velocity_C_ = Eigen::Isometry3d::Identity();
+    velocity_span_us_ = 0;
     bad_frames_ = 0;
     return make_result(best, true);
   }

@@ -93,8 +93,8 @@ std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, con
   }
   counts_.skipped_geoms += conv->skipped_geoms;
   const double c0 = thread_cpu_ms();
-  camera_.capture(conv->scene, tracker_.requested_roi(), frame_);
   const int64_t capture_utime = lockstep ? truth->utime : now_utime;
+  camera_.capture(conv->scene, tracker_.requested_roi(capture_utime), frame_);
   frame_.seq = counts_.frames;
   frame_.capture_utime = capture_utime;
   last_result_ = tracker_.update(frame_);

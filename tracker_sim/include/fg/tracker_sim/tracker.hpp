@@ -62,6 +62,11 @@ struct TrackerConfig {
   double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
   double max_step_deg = 40.0;
   double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
+  // Frames carry their capture time: the prediction extrapolates the last inter-frame motion over the time
+  // actually elapsed since the last estimate (frames dropped by a stall, a late frame), up to this many
+  // times the span that motion was measured over, and the step limits above widen with it. Frames without
+  // capture times (0) predict one span.
+  double max_prediction_spans = 8.0;
 };
 
 struct TrackResult {
@@ -87,9 +92,9 @@ class PoseTracker {
   // orientations covering SO(3) (the 24 rotations of a cube, each at three yaws) until one fits.
   void initialize_search(const Eigen::Vector3d& prior_position_H);
 
-  // Pixels the tracker wants read out from the next frame (around its prediction; the whole image while
-  // searching or before initialisation).
-  [[nodiscard]] cv::Rect requested_roi() const;
+  // Pixels the tracker wants read out from the next frame, to be captured at capture_utime (around its
+  // prediction for that time, 0: one frame on; the whole image while searching or before initialisation).
+  [[nodiscard]] cv::Rect requested_roi(int64_t capture_utime = 0) const;
 
   // Processes one frame. Pixels outside frame.roi are treated as no data.
   TrackResult update(const RgbdFrame& frame);
@@ -127,6 +132,11 @@ class PoseTracker {
   void build_hypotheses();
   [[nodiscard]] Eigen::Matrix3d hypothesis_rotation(size_t index) const;
   TrackResult make_result(const Registration& r, bool accepted) const;
+  // How many spans of the last inter-frame motion lie between the last estimate and a frame captured at t
+  // (1 if either time is unknown), clamped to [0, max_prediction_spans].
+  [[nodiscard]] double prediction_spans(int64_t t) const;
+  // The estimate carried forward by that much of the last inter-frame motion.
+  [[nodiscard]] Eigen::Isometry3d predict(double spans) const;
 
   ObjectMesh mesh_;
   PinholeCamera cam_;
@@ -139,6 +149,8 @@ class PoseTracker {
   bool initialized_ = false;
   Eigen::Isometry3d estimate_C_ = Eigen::Isometry3d::Identity();  // last accepted, camera frame
   Eigen::Isometry3d velocity_C_ = Eigen::Isometry3d::Identity();  // last inter-frame motion (left delta)
+  int64_t estimate_utime_ = 0;      // capture time of estimate_C_, 0 if unknown
+  int64_t velocity_span_us_ = 0;    // the time velocity_C_ was measured over, 0 if unknown
   int bad_frames_ = 0;
   int good_reinit_frames_ = 0;
   Eigen::Isometry3d anchor_C_ = Eigen::Isometry3d::Identity();     // re-initialisation centre
