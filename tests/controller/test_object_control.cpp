@@ -15,6 +15,8 @@ namespace {
 using namespace fg;
 using CS = fglcm::controller_status_t;
 constexpr double kDeg = M_PI / 180.0;
+// How long stale inputs are held before the controller stops, us.
+const int64_t kHoldUs = static_cast<int64_t>(controller::ControlConfig{}.stale_hold_ms * 1e3);
 
 struct World {
   Eigen::Quaterniond r = Eigen::Quaterniond::Identity();
@@ -249,8 +251,8 @@ TEST(ObjectControl, HoldsWithinOneHundredMillisecondsOfAStalePoseAndStopsIfItSta
   const auto held = out.command.goal_position;
   while (!(out = h.tick()).finished && h.now - killed < 2000000) EXPECT_EQ(out.command.goal_position, held);
   EXPECT_EQ(h.dut->stop_reason(), CS::STOP_STALE_POSE) << h.log();
-  EXPECT_LE(h.now - killed, 100000 + 500000 + 16667) << "stopped after " << (h.now - killed) / 1000 << " ms";
-  EXPECT_GE(h.now - killed, 500000) << "stopped after " << (h.now - killed) / 1000 << " ms";
+  EXPECT_LE(h.now - killed, 100000 + kHoldUs + 16667) << "stopped after " << (h.now - killed) / 1000 << " ms";
+  EXPECT_GE(h.now - killed, kHoldUs) << "stopped after " << (h.now - killed) / 1000 << " ms";
   EXPECT_NE(h.dut->stop_text().find("held the grasp"), std::string::npos) << h.dut->stop_text();
   EXPECT_EQ(h.tick().command.goal_position, held);
   EXPECT_EQ(h.dut->holds(), 1);
@@ -313,7 +315,7 @@ TEST(ObjectControl, StopsWhenTheMotorStatusStaysStale) {
   EXPECT_TRUE(held) << h.log();
   EXPECT_EQ(h.dut->stop_reason(), CS::STOP_DRIVER_FAULT) << h.log();
   EXPECT_NE(h.dut->stop_text().find("motor status"), std::string::npos) << h.dut->stop_text();
-  EXPECT_LE(h.now - silent, 100000 + 500000 + 2 * 16667);
+  EXPECT_LE(h.now - silent, 100000 + kHoldUs + 2 * 16667);
 }
 
 // A goal the modes cannot reach (here every action comes undone): the controller stops and says so instead
@@ -358,7 +360,7 @@ TEST(ObjectControl, StopsOnPlannerSilenceLostTrackAndDriverFault) {
     // A lost track holds the grasp while the tracker re-acquires; if it does not within stale_hold_ms, stop.
     const int64_t lost_at = h.now;
     bool held = false;
-    for (int i = 0; i < 60; ++i) {
+    for (int i = 0; i < 120; ++i) {
       controller::TickInput in;
       in.now_utime = h.now += 16667;
       fglcm::object_pose_t lost = *h.newest;
@@ -372,8 +374,8 @@ TEST(ObjectControl, StopsOnPlannerSilenceLostTrackAndDriverFault) {
     }
     EXPECT_TRUE(held);
     EXPECT_EQ(h.dut->stop_reason(), CS::STOP_LOST_TRACK);
-    EXPECT_GE(h.now - lost_at, 500000);
-    EXPECT_LE(h.now - lost_at, 500000 + 2 * 16667);
+    EXPECT_GE(h.now - lost_at, kHoldUs);
+    EXPECT_LE(h.now - lost_at, kHoldUs + 2 * 16667);
   }
   {
     Harness h({controller::parse_orientation_goal("B")});

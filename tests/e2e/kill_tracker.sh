@@ -36,8 +36,8 @@ echo "controller: $stop"
 hold_age=$(($(line_ms "$hold") - kill_ms))
 stop_age=$(($(line_ms "$stop") - kill_ms))
 grep -q '"reason": "stale_pose' "$out/controller_result.json" || { echo "no stale_pose reason in the result"; exit 1; }
-# The hold stops commanding motion; the stop follows when the pose stays stale (stale_hold_ms, 500 ms).
+# The hold stops commanding motion; the stop follows when the pose stays stale (stale_hold_ms, 1000 ms).
 if [ "$hold_age" -gt 100 ]; then echo "held $hold_age ms after the kill: more than 100 ms"; exit 1; fi
-if [ "$stop_age" -gt 700 ]; then echo "stopped $stop_age ms after the kill: more than 700 ms"; exit 1; fi
+if [ "$stop_age" -gt 1200 ]; then echo "stopped $stop_age ms after the kill: more than 1200 ms"; exit 1; fi
 rm -rf "$out"
 echo "held the grasp $hold_age ms and stopped $stop_age ms after the tracker was killed"

@@ -67,10 +67,11 @@ struct ControlConfig {
   // stale_hold_ms in all: it stops (STOP_STALE_POSE, STOP_LOST_TRACK or STOP_DRIVER_FAULT). 70 ms rides out three missed frames (at 60 Hz the fourth is captured 66.7 ms
   // after the last one) and, with a tick every 16.7 ms, holds within 87 ms of the tracker's death
   // (tests/e2e/kill_tracker.sh). The hold rides out a stall of the whole machine: a 2-core VM was seen to
-  // stop every process for 57-95 ms, which, as an immediate stop, ended a real-time run.
+  // stop every process for 57-95 ms, which, as an immediate stop, ended a real-time run. 1000 ms also gives
+  // the tracker time to re-acquire a track lost in a stall (about 0.7 s seen).
   double pose_stale_ms = 70.0;
   double status_stale_ms = 100.0;
-  double stale_hold_ms = 500.0;     // 0 = stop at once on stale inputs
+  double stale_hold_ms = 1000.0;    // 0 = stop at once on stale inputs
   double plan_timeout_ms = 500.0;   // no plan reply within this stops the controller
   double settle_ms = 100.0;         // after an action, wait for a pose captured this much later
   double drop_distance_mm = 35.0;   // estimate this far from T_center = the object left the grasp
