@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace fg::tracker_sim {
@@ -171,6 +172,43 @@ TEST(Tracker, KeepsTheTrackThroughDroppedFrames) {
     EXPECT_EQ(lost, 0) << "seed " << seed;
     EXPECT_LT(worst_after_drop, 5.0) << "seed " << seed;
   }
+}
+
+// Re-acquiring a cube that turned 37-70 deg about a hand axis while the track was lost (a swing during a
+// stall): a box fits the depth equally well in all 24 axis turns, so the search alone locked 90 deg off in
+// 9 of these 36 cases; comparing the turns by colour (the anchor's nearest where colour ties) leaves 3.
+TEST(Tracker, ReacquiresACubeInTheRightTurn) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+  int wrong = 0, cases = 0;
+  std::string report;
+  for (const uint64_t seed : {1u, 2u, 4u}) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (const double a : {37.0, 50.0, -40.0, 70.0}) {
+        SyntheticD415 camera(cube, D415Config{}, T_H_C, seed);
+        PoseTracker dut(cube, camera.intrinsics(), T_H_C);
+        const SceneTruth truth = ScriptedMotion(seed, cube.bounding_radius()).at(200 * static_cast<int64_t>(seed));
+        Eigen::Isometry3d prior = truth.object_pose_H;
+        prior.linear() = Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix() * prior.linear();
+        dut.initialize(prior);
+        RgbdFrame frame;
+        TrackResult r;
+        for (int k = 0; k < 120 && r.state != TrackState::kTracking; ++k) {
+          camera.capture(truth, dut.requested_roi(), frame);
+          r = dut.update(frame);
+        }
+        ++cases;
+        const double err = angle_deg(r.pose_H.linear(), truth.object_pose_H.linear());
+        if (r.state != TrackState::kTracking || err > 3.0) {
+          ++wrong;
+          report += "seed " + std::to_string(seed) + " axis " + std::to_string(axis) + " " + std::to_string(a) +
+                    " deg: " + std::to_string(err) + " deg off\n";
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 36);
+  EXPECT_LE(wrong, 4) << report;
 }
 
 TEST(Tracker, RecoversFromABadPrior) {

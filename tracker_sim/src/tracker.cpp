@@ -111,6 +111,7 @@ PoseTracker::PoseTracker(ObjectMesh mesh, const PinholeCamera& cam, const Eigen:
 
 void PoseTracker::build_hypotheses() {
   hypotheses_.clear();
+  axis_rotations_.clear();
   hypotheses_.push_back(Eigen::Matrix3d::Identity());
   const double angles[] = {30, -30, 60, -60, 90, -90, 180};
   for (double a : angles) {
@@ -126,9 +127,10 @@ void PoseTracker::build_hypotheses() {
     for (int signs = 0; signs < 8; ++signs) {
       Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
       for (int r = 0; r < 3; ++r) R(r, p[perm][r]) = (signs >> r) & 1 ? -1.0 : 1.0;
-      if (R.determinant() > 0) global_hypotheses_.push_back(R);
+      if (R.determinant() > 0) axis_rotations_.push_back(R);
     }
   }
+  global_hypotheses_ = axis_rotations_;
   std::mt19937_64 gen(12345);
   std::normal_distribution<double> nd(0.0, 1.0);
   for (int i = 0; i < cfg_.global_hypotheses; ++i) {
@@ -528,6 +530,32 @@ PoseTracker::Registration PoseTracker::search_global(const RgbdFrame& frame) {
   return refined;
 }
 
+PoseTracker::Registration PoseTracker::disambiguate(const Registration& found, const RgbdFrame& frame) {
+  std::vector<Registration> fits{found};
+  for (const Eigen::Matrix3d& S : axis_rotations_) {
+    if (S.isIdentity()) continue;
+    Eigen::Isometry3d start = found.T_C_O;
+    start.linear() = found.T_C_O.linear() * S;
+    const Registration r = register_pose(start, cfg_.reinit_iterations, false, frame);
+    if (r.n_inliers >= cfg_.min_inliers && r.support >= cfg_.reinit_min_support) fits.push_back(r);
+  }
+  double best_ncc = -1.0;
+  for (const Registration& r : fits) best_ncc = std::max(best_ncc, r.ncc);
+  // Colour decides; where it cannot (matches within 0.03, e.g. only plain faces in view), the turn
+  // nearest the last estimate does.
+  const Registration* best = &fits.front();
+  double best_turn = 1e9;
+  for (const Registration& r : fits) {
+    if (r.ncc < best_ncc - 0.03) continue;
+    const double turn = rotation_angle(r.T_C_O.linear() * anchor_C_.linear().transpose());
+    if (turn < best_turn) {
+      best_turn = turn;
+      best = &r;
+    }
+  }
+  return *best;
+}
+
 TrackResult PoseTracker::update(const RgbdFrame& frame) {
   if (!initialized_) throw std::logic_error("tracker: update() before initialize()");
   if (frame.depth_mm.rows != cam_.height || frame.depth_mm.cols != cam_.width || frame.colour.size() != frame.depth_mm.size())
@@ -575,9 +603,17 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
     have_best = true;
   }
   const Eigen::Vector3d centre = anchor_C_.translation();
+  // A candidate that qualified has had its axis turns compared: another pose replaces it only with a
+  // clearly better colour match (a box's turns all fit the depth, so quality alone would flip between them).
+  const bool settled = have_candidate_ && good_reinit_frames_ > 0 && cfg_.disambiguate_axes;
+  auto better = [&](const Registration& r) {
+    if (!have_best) return true;
+    if (settled) return r.quality >= best.quality && r.ncc > best.ncc + 0.03;
+    return r.quality > best.quality;
+  };
   if (global_search_) {
     const Registration r = search_global(frame);
-    if (r.n_samples > 0 && (!have_best || r.quality > best.quality)) {
+    if (r.n_samples > 0 && better(r)) {
       best = r;
       have_best = true;
     }
@@ -596,7 +632,7 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
       }
     }
     const Registration r = register_pose(start, cfg_.reinit_iterations, true, frame);
-    if (!have_best || r.quality > best.quality) {
+    if (better(r)) {
       best = r;
       have_best = true;
     }
@@ -606,10 +642,14 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
   have_candidate_ = true;
   // Acquiring asks more than keeping: a pose that explains only part of what it should see (the rest
   // excused as occluded or missing) is not accepted.
-  good_reinit_frames_ = best.quality >= cfg_.reinit_quality && best.n_inliers >= cfg_.min_inliers &&
-                                best.support >= cfg_.reinit_min_support
-                            ? good_reinit_frames_ + 1
-                            : 0;
+  auto qualifies = [&](const Registration& r) {
+    return r.quality >= cfg_.reinit_quality && r.n_inliers >= cfg_.min_inliers && r.support >= cfg_.reinit_min_support;
+  };
+  if (qualifies(best) && good_reinit_frames_ == 0 && cfg_.disambiguate_axes) {
+    best = disambiguate(best, frame);
+    candidate_C_ = best.T_C_O;
+  }
+  good_reinit_frames_ = qualifies(best) ? good_reinit_frames_ + 1 : 0;
   if (good_reinit_frames_ >= cfg_.reinit_good_frames) {
     state_ = TrackState::kTracking;
     global_search_ = false;

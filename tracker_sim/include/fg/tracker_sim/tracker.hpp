@@ -59,6 +59,10 @@ struct TrackerConfig {
   double reinit_quality = 0.6;       // a re-initialisation hypothesis must reach this ...
   int reinit_good_frames = 3;        // ... on this many consecutive frames
   double reinit_min_support = 0.85;  // ... with this share of unoccluded samples agreeing with the depth
+  // When a searched pose first qualifies, its turns by the 24 rotations mapping the object's axes onto
+  // signed axes are registered too and the best colour match taken: a box fits the depth equally well in
+  // all 24, and the search alone locked a lettered cube 90 deg off.
+  bool disambiguate_axes = true;
   double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
   double max_step_deg = 40.0;
   double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
@@ -137,6 +141,9 @@ class PoseTracker {
   [[nodiscard]] double prediction_spans(int64_t t) const;
   // The estimate carried forward by that much of the last inter-frame motion.
   [[nodiscard]] Eigen::Isometry3d predict(double spans) const;
+  // The best colour match among a qualifying searched pose turned by each axis rotation (in the object's
+  // frame), registered from there; the pose itself if none matches better.
+  Registration disambiguate(const Registration& found, const RgbdFrame& frame);
 
   ObjectMesh mesh_;
   PinholeCamera cam_;
@@ -158,6 +165,7 @@ class PoseTracker {
   bool have_candidate_ = false;
   std::vector<Eigen::Matrix3d> hypotheses_;         // local: relative to the anchor's orientation
   std::vector<Eigen::Matrix3d> global_hypotheses_;  // absolute orientations in H
+  std::vector<Eigen::Matrix3d> axis_rotations_;     // the 24 rotations mapping axes onto signed axes
   bool global_search_ = false;
   size_t next_hypothesis_ = 0;
   int search_cycles_ = 0;
