@@ -6,6 +6,9 @@ if(TARGET sim_driver AND TARGET tracker_sim AND TARGET planner AND TARGET contro
   add_test(NAME e2e.killing_the_tracker_stops_the_controller
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_tracker.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.killing_the_tracker_stops_the_controller PROPERTIES LABELS e2e TIMEOUT 120 RUN_SERIAL TRUE)
+  add_test(NAME e2e.a_stalled_machine_is_held_through
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stall_stack.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.a_stalled_machine_is_held_through PROPERTIES LABELS e2e TIMEOUT 150 RUN_SERIAL TRUE)
 else()
   message(STATUS "e2e: not every process is built yet; the end-to-end test is skipped")
 endif()
