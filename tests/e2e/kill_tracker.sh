@@ -4,21 +4,11 @@
 # Measured in wall time: from just before the kill to the timestamps of the controller's HOLD and STOP
 # lines (both UTC, millisecond resolution), so the figures are upper bounds.
 set -u
-root="$1"; build="$2"
-out=$(mktemp -d)
-port=$((30000 + ($$ * 7) % 20000))
-url="udpm://239.255.76.74:$port?ttl=0"
-export FG_BUILD_DIR="$build"
-"$root/launch.sh" --no-build --clock real --duration 60 --out "$out" --lcm-url "$url" >"$out/launch.out" 2>&1 &
-launch=$!
-for _ in $(seq 1 300); do
-  grep -q "goal 1/1" "$out/controller.log" 2>/dev/null && break
-  sleep 0.1
-done
-grep -q "goal 1/1" "$out/controller.log" 2>/dev/null || { echo "the controller never started its goal"; cat "$out"/*.log; kill $launch; exit 1; }
+. "$(dirname "$0")/realtime_lib.sh"
+e2e_start_realtime "$1" "$2" 74
 sleep 1
 kill_ms=$(date -u +%s%3N)
-pkill -KILL -f "tracker_sim --lcm-url udpm://239.255.76.74:$port" || { echo "no tracker to kill"; kill $launch; exit 1; }
+pkill -KILL -f "tracker_sim --lcm-url ${url%%\?*}" || { echo "no tracker to kill"; kill $launch; exit 1; }
 wait $launch
 # Time of a controller log line (HH:MM:SS.mmm, UTC) in ms since the epoch, on the kill's day.
 line_ms() {

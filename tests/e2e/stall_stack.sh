@@ -3,22 +3,12 @@
 # as a loaded 2-core VM stalls every process). The controller holds the grasp through each stall, resumes
 # the paused action and still reaches the goal; the holds are counted in the result and the summary.
 set -u
-root="$1"; build="$2"
-out=$(mktemp -d)
-port=$((30000 + ($$ * 11) % 20000))
-url="udpm://239.255.76.75:$port?ttl=0"
-export FG_BUILD_DIR="$build"
-"$root/launch.sh" --no-build --clock real --duration 90 --out "$out" --lcm-url "$url" >"$out/launch.out" 2>&1 &
-launch=$!
+. "$(dirname "$0")/realtime_lib.sh"
 fail() { echo "$1"; tail -20 "$out/controller.log"; kill $launch 2>/dev/null; wait $launch 2>/dev/null; exit 1; }
-for _ in $(seq 1 300); do
-  grep -q "goal 1/1" "$out/controller.log" 2>/dev/null && break
-  sleep 0.1
-done
-grep -q "goal 1/1" "$out/controller.log" 2>/dev/null || fail "the controller never started its goal"
+e2e_start_realtime "$1" "$2" 75
 stall() {  # process name: stop it for 150 ms
   local pids
-  pids=$(pgrep -f "$1 --lcm-url udpm://239.255.76.75:$port") || fail "no $1 to stall"
+  pids=$(pgrep -f "$1 --lcm-url ${url%%\?*}") || fail "no $1 to stall"
   kill -STOP $pids; sleep 0.15; kill -CONT $pids
 }
 sleep 2
