@@ -29,6 +29,39 @@ NodeConfig config_for(const ScriptedMotion& motion) {
   return cfg;
 }
 
+// A frame whose registration is rejected (here the object jumps 20 mm, past the step limit, for two frames)
+// repeats the last estimate with the capture time of the image it came from: a consumer must not take a
+// frozen estimate for a new measurement. Back in place, estimates are fresh again.
+TEST(TrackerNode, ARejectedFrameRepeatsTheEstimateWithItsOwnCaptureTime) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const ScriptedMotion motion(2, cube.bounding_radius());
+  TrackerNode dut(cube, config_for(motion));
+  int64_t last_fresh = 0;
+  int coasted = 0;
+  for (int k = 0; k < 60; ++k) {
+    const int64_t t = k * 1000000 / 60;
+    SceneTruth scene = motion.at(k);
+    const bool jumped = k == 40 || k == 41;
+    if (jumped) scene.object_pose_H.translation().z() -= 0.020;
+    const fglcm::sim_truth_t truth = truth_message(scene, "cube", t, k);
+    const auto pose = dut.on_frame(t, &truth, 0.0, /*lockstep=*/true);
+    ASSERT_TRUE(pose.has_value()) << dut.last_error();
+    EXPECT_EQ(pose->utime, t + 35000);
+    if (k < 30) continue;
+    ASSERT_EQ(pose->tracking_state, fglcm::object_pose_t::STATE_TRACKING) << "frame " << k;
+    if (jumped) {
+      EXPECT_EQ(pose->capture_utime, last_fresh) << "frame " << k;
+      EXPECT_LT(pose->quality, 0.35);
+      ++coasted;
+    } else {
+      EXPECT_EQ(pose->capture_utime, t) << "frame " << k;
+      last_fresh = t;
+    }
+  }
+  EXPECT_EQ(coasted, 2);
+  EXPECT_EQ(dut.counts().coasted_frames, 2);
+}
+
 TEST(TrackerNode, PublishesValidPosesWithLatency) {
   const ObjectMesh cube = make_lettered_cube(0.05);
   const ScriptedMotion motion(2, cube.bounding_radius());

@@ -190,11 +190,12 @@ int do_main(int argc, char** argv) {
     if (now - last_progress >= std::chrono::seconds(5)) {
       last_progress = now;
       FG_LOG_INFO("frames=%lld state=%s quality=%.2f cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld "
-                  "score_mean_mm=%.2f score_mean_deg=%.2f",
+                  "coasted=%lld overruns=%lld score_mean_mm=%.2f score_mean_deg=%.2f",
                   static_cast<long long>(c.frames), tracker_sim::to_string(f.state), f.quality,
                   cpu_n > 0 ? cpu_sum / cpu_n : 0.0, static_cast<long long>(c.truth_stale),
                   static_cast<long long>(c.truth_rejected + truth_sub.rejected()),
-                  static_cast<long long>(c.lost_frames), c.scored > 0 ? c.sum_err_mm / c.scored : 0.0,
+                  static_cast<long long>(c.lost_frames), static_cast<long long>(c.coasted_frames),
+                  static_cast<long long>(ticks->overruns()), c.scored > 0 ? c.sum_err_mm / c.scored : 0.0,
                   c.scored > 0 ? c.sum_err_deg / c.scored : 0.0);
     }
   };
@@ -239,11 +240,13 @@ int do_main(int argc, char** argv) {
                 "(%.2f ms a frame)",
                 max_in_flight, blocked_s, c.frames > 0 ? 1e3 * blocked_s / static_cast<double>(c.frames) : 0.0);
   }
-  FG_LOG_INFO("stopped (%s): frames=%lld cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld png=%lld "
-              "png_skipped=%lld png_failed=%lld score: tracked=%lld mean_mm=%.2f mean_deg=%.2f max_mm=%.2f max_deg=%.2f",
+  FG_LOG_INFO("stopped (%s): frames=%lld cpu_mean_ms=%.2f stale=%lld rejected=%lld lost_frames=%lld coasted=%lld "
+              "overruns=%lld png=%lld png_skipped=%lld png_failed=%lld score: tracked=%lld mean_mm=%.2f mean_deg=%.2f "
+              "max_mm=%.2f max_deg=%.2f",
               reason.empty() ? "signal" : reason.c_str(), static_cast<long long>(c.frames),
               cpu_n > 0 ? cpu_sum / cpu_n : 0.0, static_cast<long long>(c.truth_stale),
               static_cast<long long>(c.truth_rejected + truth_sub.rejected()), static_cast<long long>(c.lost_frames),
+              static_cast<long long>(c.coasted_frames), static_cast<long long>(ticks->overruns()),
               static_cast<long long>(c.frames_written), static_cast<long long>(c.samples_skipped),
               static_cast<long long>(c.samples_failed), static_cast<long long>(c.scored),
               c.scored > 0 ? c.sum_err_mm / c.scored : 0.0, c.scored > 0 ? c.sum_err_deg / c.scored : 0.0,

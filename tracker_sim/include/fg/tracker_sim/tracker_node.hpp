@@ -38,6 +38,8 @@ struct NodeCounts {
   int64_t truth_rejected = 0;    // truth messages that could not be rendered (wrong object, off camera, ...)
   int64_t truth_stale = 0;       // ticks without fresh truth
   int64_t lost_frames = 0;       // frames published in LOST or REINIT
+  int64_t coasted_frames = 0;    // frames in TRACKING whose registration was rejected: the last estimate
+                                 // again, with the capture time of the image it came from
   int64_t skipped_geoms = 0;     // geoms of unsupported types left out of the render
   int64_t frames_written = 0;    // sample PNG frames written (off the frame path: see SampleWriter)
   int64_t samples_skipped = 0;   // sample frames not taken because the previous one was still being written
@@ -88,6 +90,7 @@ class TrackerNode {
   std::optional<SceneTruth> last_scene_;
   int64_t last_truth_step_ = -1;
   int64_t last_capture_utime_ = 0;
+  int64_t estimate_capture_utime_ = 0;  // capture time of the image the current estimate came from
   double last_cpu_ms_ = 0;
   void update_sample_counts();
 };
