@@ -85,6 +85,9 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("progress_deg", &c.progress_deg, "what counts as progress toward the goal, deg");
 }
 
+// HEALTH code while holding the grasp on stale inputs (warn); a stop reports its STOP_* value (fault).
+constexpr int32_t kHealthHolding = 20;
+
 // Poses are usable once their publish time has passed in stack time (the tracker's latency).
 class PoseQueue {
  public:
@@ -278,6 +281,10 @@ int do_main(int argc, char** argv) {
     health.set_counts(pose_sub.accepted() + status_sub.accepted() + plan_sub.accepted(), rejected, ticks->overruns());
     if (ctl->phase() == CS::PHASE_STOPPED) {
       health.set(fglcm::health_t::SEV_FAULT, ctl->stop_reason(), ctl->stop_text());
+    } else if (ctl->holding()) {
+      health.set(fglcm::health_t::SEV_WARN, kHealthHolding, "holding the grasp: " + ctl->hold_text());
+    } else {
+      health.ok();
     }
     health.tick(tick.utime);
     const auto now = std::chrono::steady_clock::now();

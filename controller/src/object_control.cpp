@@ -179,6 +179,7 @@ bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
     } else {
       if (hold_start_utime_ < 0) {
         hold_start_utime_ = now;
+        hold_text_ = why;
         ++n_holds_;
         out->events.push_back("HOLD: " + why + ": holding the grasp, the action paused");
       }

@@ -121,6 +121,7 @@ class ObjectControl {
   const fglcm::controller_status_t& last_status() const { return status_; }
   // Holds on stale inputs: whether one is on, how many began, their total and longest length.
   bool holding() const { return hold_start_utime_ >= 0; }
+  const std::string& hold_text() const { return hold_text_; }  // why the current (or last) hold began
   int64_t holds() const { return n_holds_; }
   double hold_time_s() const { return hold_time_total_us_ * 1e-6; }
   double longest_hold_ms() const { return longest_hold_us_ * 1e-3; }
@@ -190,6 +191,7 @@ class ObjectControl {
     int64_t start, end;
   };
   int64_t hold_start_utime_ = -1;   // the open hold's start, -1 if none
+  std::string hold_text_;
   std::vector<Hold> recent_holds_;  // closed holds of the last seconds, oldest first
   int64_t old_holds_us_ = 0;        // total of the closed holds before those
   int64_t n_holds_ = 0, hold_time_total_us_ = 0, longest_hold_us_ = 0;
