@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end: the four processes (sim_driver, tracker_sim, planner, controller) as separate processes
 # over a real LCM bus (UDP multicast, ttl=0, a port of this test's own), in lockstep, on a small rotation.
-# Passes if the run's summary.json (scored from simulator truth) says success.
+# Passes if the run's summary.json (scored from simulator truth) says success and the tracker was never
+# more than 10 deg off.
 set -u
 root="$1"; build="$2"; shift 2
 out=$(mktemp -d)
@@ -14,5 +15,10 @@ echo "--- summary.json"; cat "$out/summary.json" 2>/dev/null || echo "(none)"
 for f in "$out"/*.log; do echo "--- $(basename "$f") (last lines)"; tail -n 15 "$f"; done
 if [ $rc -ne 0 ]; then echo "e2e: launch.sh exited $rc"; exit 1; fi
 grep -q '"success": true' "$out/summary.json" || { echo "e2e: not a success"; exit 1; }
+# The tracker's worst error against the truth it rendered (its own scoring line): a lock on a wrong turn
+# of the cube can still end in a success once the track is re-acquired, so it is checked on its own.
+max_deg=$(grep -o 'max_deg=[0-9.]*' "$out/tracker_sim.log" | tail -n 1 | cut -d= -f2)
+[ -n "$max_deg" ] || { echo "e2e: no tracker score line"; exit 1; }
+awk -v m="$max_deg" 'BEGIN{exit !(m < 10)}' || { echo "e2e: tracker was $max_deg deg off at worst (limit 10)"; exit 1; }
 rm -rf "$out"
 echo "e2e: success"

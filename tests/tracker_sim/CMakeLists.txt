@@ -7,7 +7,7 @@ add_executable(test_tracker_sim
   test_bad_input.cpp
   test_frame_pipeline.cpp
 )
-target_link_libraries(test_tracker_sim PRIVATE fg_tracker GTest::gtest_main)
+target_link_libraries(test_tracker_sim PRIVATE fg_tracker fg::common GTest::gtest_main)
 target_compile_definitions(test_tracker_sim PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")
 if(TARGET fg_assets)
   add_dependencies(test_tracker_sim fg_assets)

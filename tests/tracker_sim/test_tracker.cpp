@@ -1,5 +1,6 @@
 // Tracker behaviour on short scripted sequences: convergence for cube and sphere (and the simulator's assets
 // when they are built), the colour term's necessity for a sphere, lost track and re-initialisation.
+#include "fg/common/cube_faces.hpp"
 #include "fg/tracker_sim/eval_scene.hpp"
 #include "fg/tracker_sim/objects.hpp"
 #include "fg/tracker_sim/synthetic_camera.hpp"
@@ -174,9 +175,46 @@ TEST(Tracker, KeepsTheTrackThroughDroppedFrames) {
   }
 }
 
+// The stack's start: the cube square on each face, a few degrees and millimetres off the prior (tracker_sim
+// --start A..F). The first lock must be the prior's turn, not another turn of the cube. (A 180 deg turn was
+// once preferred at the start of three of four lockstep stack runs, with the hand and the stand in view;
+// this scene without them did not show it: e2e.small_rotation_lockstep checks the tracker's worst error.)
+TEST(Tracker, LocksOnTheCubeAsItStartsOnEveryFace) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+  std::string report;
+  for (int face = 0; face < 6; ++face) {
+    for (const uint64_t seed : {1u, 2u, 3u}) {
+      SyntheticD415 camera(cube, D415Config{}, T_H_C, seed);
+      PoseTracker dut(cube, camera.intrinsics(), T_H_C);
+      SceneTruth truth = ScriptedMotion(seed, cube.bounding_radius()).at(0);
+      Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+      prior.translation() = Eigen::Vector3d(0.0, 0.0, -0.13);  // tracker_sim's default position prior
+      prior.linear() = cube_face_orientation(face).toRotationMatrix();
+      const double yaw = (static_cast<double>(seed) - 2.0) * 2.0 * M_PI / 180.0;
+      truth.object_pose_H = prior;
+      truth.object_pose_H.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * prior.linear();
+      truth.object_pose_H.translation() += Eigen::Vector3d(0.001 * (seed - 2.0), -0.001, -0.005);  // on the stand
+      dut.initialize(prior);
+      RgbdFrame frame;
+      TrackResult r;
+      for (int k = 0; k < 20; ++k) {
+        camera.capture(truth, dut.requested_roi(), frame);
+        r = dut.update(frame);
+      }
+      const double err = angle_deg(r.pose_H.linear(), truth.object_pose_H.linear());
+      if (r.state != TrackState::kTracking || err > 3.0) {
+        report += "face " + std::to_string(face) + " seed " + std::to_string(seed) + ": " + std::to_string(err) + " deg\n";
+      }
+    }
+  }
+  EXPECT_TRUE(report.empty()) << report;
+}
+
 // Re-acquiring a cube that turned 37-70 deg about a hand axis while the track was lost (a swing during a
 // stall): a box fits the depth equally well in all 24 axis turns, so the search alone locked 90 deg off in
-// 9 of these 36 cases; comparing the turns by colour (the anchor's nearest where colour ties) leaves 3.
+// 9 of these 36 cases; comparing the turns, registered alike, by colour (the anchor's nearest where colour
+// ties) leaves none.
 TEST(Tracker, ReacquiresACubeInTheRightTurn) {
   const ObjectMesh cube = make_lettered_cube(0.05);
   const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
@@ -208,7 +246,7 @@ TEST(Tracker, ReacquiresACubeInTheRightTurn) {
     }
   }
   EXPECT_EQ(cases, 36);
-  EXPECT_LE(wrong, 4) << report;
+  EXPECT_EQ(wrong, 0) << report;
 }
 
 TEST(Tracker, RecoversFromABadPrior) {

@@ -531,14 +531,21 @@ PoseTracker::Registration PoseTracker::search_global(const RgbdFrame& frame) {
 }
 
 PoseTracker::Registration PoseTracker::disambiguate(const Registration& found, const RgbdFrame& frame) {
-  std::vector<Registration> fits{found};
+  auto turn_from_anchor = [&](const Registration& r) {
+    return rotation_angle(r.T_C_O.linear() * anchor_C_.linear().transpose());
+  };
+  // Found near the last estimate (a start from a good prior, a short loss): the motion prior decides, and a
+  // turn of it is not considered (colour alone once preferred a 180 deg turn of a cube's correct start).
+  if (turn_from_anchor(found) < cfg_.disambiguate_min_turn_deg * M_PI / 180.0) return found;
+  // The pose and each of its turns registered alike, so their colour matches compare fairly.
+  std::vector<Registration> fits;
   for (const Eigen::Matrix3d& S : axis_rotations_) {
-    if (S.isIdentity()) continue;
     Eigen::Isometry3d start = found.T_C_O;
     start.linear() = found.T_C_O.linear() * S;
     const Registration r = register_pose(start, cfg_.reinit_iterations, false, frame);
     if (r.n_inliers >= cfg_.min_inliers && r.support >= cfg_.reinit_min_support) fits.push_back(r);
   }
+  if (fits.empty()) return found;
   double best_ncc = -1.0;
   for (const Registration& r : fits) best_ncc = std::max(best_ncc, r.ncc);
   // Colour decides; where it cannot (matches within 0.03, e.g. only plain faces in view), the turn
@@ -547,7 +554,7 @@ PoseTracker::Registration PoseTracker::disambiguate(const Registration& found, c
   double best_turn = 1e9;
   for (const Registration& r : fits) {
     if (r.ncc < best_ncc - 0.03) continue;
-    const double turn = rotation_angle(r.T_C_O.linear() * anchor_C_.linear().transpose());
+    const double turn = turn_from_anchor(r);
     if (turn < best_turn) {
       best_turn = turn;
       best = &r;

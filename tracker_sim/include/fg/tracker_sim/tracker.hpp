@@ -63,6 +63,7 @@ struct TrackerConfig {
   // signed axes are registered too and the best colour match taken: a box fits the depth equally well in
   // all 24, and the search alone locked a lettered cube 90 deg off.
   bool disambiguate_axes = true;
+  double disambiguate_min_turn_deg = 20.0;  // ... only when that pose is this far from the last estimate
   double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
   double max_step_deg = 40.0;
   double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
