@@ -574,12 +574,14 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
     const Eigen::Isometry3d pred = predict(cfg_.velocity_gain * spans);
     const Registration r = register_pose(pred, cfg_.iterations, false, frame);
     const Eigen::Isometry3d delta = r.T_C_O * estimate_C_.inverse();
-    const double step_m = (r.T_C_O.translation() - estimate_C_.translation()).norm();
-    const double step_deg = rotation_angle(delta.linear()) * 180.0 / M_PI;
-    // The step limits are per span: a frame after a gap may have moved that many spans' worth.
-    const double widen = std::max(1.0, spans);
-    const bool bad = r.quality < cfg_.lost_quality || r.n_inliers < cfg_.min_inliers ||
-                     step_m > cfg_.max_step_m * widen || step_deg > cfg_.max_step_deg * widen;
+    // The step limits bound how far the fit moved away from the prediction. After a gap (more than two
+    // spans) the prediction is a guess, so the fit must also be as good as a re-acquisition's: a fit of
+    // quality 0.40 was accepted 70 deg off after a 200 ms stall during a swing.
+    const double step_m = (r.T_C_O.translation() - pred.translation()).norm();
+    const double step_deg = rotation_angle((r.T_C_O * pred.inverse()).linear()) * 180.0 / M_PI;
+    const double min_quality = spans > 2.0 ? std::max(cfg_.lost_quality, cfg_.reinit_quality) : cfg_.lost_quality;
+    const bool bad = r.quality < min_quality || r.n_inliers < cfg_.min_inliers || step_m > cfg_.max_step_m ||
+                     step_deg > cfg_.max_step_deg;
     if (!bad) {
       velocity_C_ = delta;
       velocity_span_us_ = frame.capture_utime > 0 && estimate_utime_ > 0 ? frame.capture_utime - estimate_utime_ : 0;

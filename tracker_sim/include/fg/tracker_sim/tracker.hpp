@@ -64,13 +64,13 @@ struct TrackerConfig {
   // all 24, and the search alone locked a lettered cube 90 deg off.
   bool disambiguate_axes = true;
   double disambiguate_min_turn_deg = 20.0;  // ... only when that pose is this far from the last estimate
-  double max_step_m = 0.008;         // an estimate jumping farther in one frame is rejected
+  double max_step_m = 0.008;         // an estimate this far from the prediction is rejected
   double max_step_deg = 40.0;
   double velocity_gain = 1.0;        // constant-velocity prediction gain (0 = none)
   // Frames carry their capture time: the prediction extrapolates the last inter-frame motion over the time
   // actually elapsed since the last estimate (frames dropped by a stall, a late frame), up to this many
-  // times the span that motion was measured over, and the step limits above widen with it. Frames without
-  // capture times (0) predict one span.
+  // times the span that motion was measured over; after more than two spans a fit must reach
+  // reinit_quality. Frames without capture times (0) predict one span.
   double max_prediction_spans = 8.0;
 };
 
