@@ -10,8 +10,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <random>
 #include <vector>
 
 namespace fg::tracker_sim {
@@ -214,11 +216,12 @@ TEST(Tracker, LocksOnTheCubeAsItStartsOnEveryFace) {
 // Re-acquiring a cube that turned 37-70 deg about a hand axis while the track was lost (a swing during a
 // stall): a box fits the depth equally well in all 24 axis turns, so the search alone locked 90 deg off in
 // 9 of these 36 cases; comparing the turns, registered alike, by colour (the anchor's nearest where colour
-// ties) leaves none.
+// ties) leaves none. The modes turn the object about hand axes, so the search tries turns about those
+// first: the locks come in half the frames.
 TEST(Tracker, ReacquiresACubeInTheRightTurn) {
   const ObjectMesh cube = make_lettered_cube(0.05);
   const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
-  int wrong = 0, cases = 0;
+  int wrong = 0, cases = 0, frames = 0;
   std::string report;
   for (const uint64_t seed : {1u, 2u, 4u}) {
     for (int axis = 0; axis < 3; ++axis) {
@@ -231,11 +234,13 @@ TEST(Tracker, ReacquiresACubeInTheRightTurn) {
         dut.initialize(prior);
         RgbdFrame frame;
         TrackResult r;
-        for (int k = 0; k < 120 && r.state != TrackState::kTracking; ++k) {
+        int k = 0;
+        for (; k < 120 && r.state != TrackState::kTracking; ++k) {
           camera.capture(truth, dut.requested_roi(), frame);
           r = dut.update(frame);
         }
         ++cases;
+        frames += k;
         const double err = angle_deg(r.pose_H.linear(), truth.object_pose_H.linear());
         if (r.state != TrackState::kTracking || err > 3.0) {
           ++wrong;
@@ -247,6 +252,8 @@ TEST(Tracker, ReacquiresACubeInTheRightTurn) {
   }
   EXPECT_EQ(cases, 36);
   EXPECT_EQ(wrong, 0) << report;
+  // Frames until the lock, all cases: 119 with the hand-axis turns searched first, 234 without.
+  EXPECT_LE(frames, 160);
 }
 
 TEST(Tracker, RecoversFromABadPrior) {

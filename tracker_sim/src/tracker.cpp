@@ -114,6 +114,15 @@ void PoseTracker::build_hypotheses() {
   axis_rotations_.clear();
   hypotheses_.push_back(Eigen::Matrix3d::Identity());
   const double angles[] = {30, -30, 60, -60, 90, -90, 180};
+  // Turns about the hand's axes first (the modes turn the object about hand z and x, so a track lost
+  // mid-action is most likely a turn about one of them), then about the camera's.
+  const Eigen::Matrix3d R_C_H = T_C_H_.linear();
+  for (double a : angles) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+      hypotheses_.push_back(R_C_H * R * R_C_H.transpose());
+    }
+  }
   for (double a : angles) {
     for (int axis = 0; axis < 3; ++axis) {
       hypotheses_.push_back(Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix());
