@@ -10,10 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <random>
 #include <vector>
 
 namespace fg::tracker_sim {
@@ -254,6 +252,48 @@ TEST(Tracker, ReacquiresACubeInTheRightTurn) {
   EXPECT_EQ(wrong, 0) << report;
   // Frames until the lock, all cases: 119 with the hand-axis turns searched first, 234 without.
   EXPECT_LE(frames, 160);
+}
+
+// After a gap the prediction is a guess: a fit must then be as good as a re-acquisition's. A plate hides
+// part of a still cube, so its fit lands between the tracking and the re-acquisition quality (0.35, 0.6):
+// on the next frame it is kept, after 5 dropped frames it is not (the estimate stays, the track too).
+TEST(Tracker, AFitAfterAGapMustBeAsGoodAsAReacquisition) {
+  const ObjectMesh cube = make_lettered_cube(0.05);
+  const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+  const TrackerConfig cfg;
+  for (const int gap : {0, 5}) {
+    SyntheticD415 camera(cube, D415Config{}, T_H_C, 3);
+    PoseTracker dut(cube, camera.intrinsics(), T_H_C, cfg);
+    const SceneTruth still = ScriptedMotion(3, cube.bounding_radius()).at(0);
+    dut.initialize(still.object_pose_H);
+    RgbdFrame frame;
+    TrackResult before;
+    int k = 0;
+    for (; k < 20; ++k) {
+      const int64_t t = 1000000 + k * 16667;
+      camera.capture(still, dut.requested_roi(t), frame);
+      frame.capture_utime = t;
+      before = dut.update(frame);
+    }
+    ASSERT_EQ(before.state, TrackState::kTracking);
+    k += gap;
+    SceneTruth hidden = still;
+    Occluder plate;
+    plate.type = GeomType::kBox;
+    plate.size = Eigen::Vector3d(0.04, 0.04, 0.002);
+    plate.pose_H.linear() = T_H_C.linear();
+    plate.pose_H.translation() = T_H_C * Eigen::Vector3d(-0.028, 0.0, 0.3);
+    hidden.occluders.push_back(plate);
+    const int64_t t = 1000000 + k * 16667;
+    camera.capture(hidden, dut.requested_roi(t), frame);
+    frame.capture_utime = t;
+    const TrackResult r = dut.update(frame);
+    ASSERT_GT(r.quality, cfg.lost_quality) << "the scene no longer lands between the two qualities";
+    ASSERT_LT(r.quality, cfg.reinit_quality) << "the scene no longer lands between the two qualities";
+    EXPECT_EQ(r.state, TrackState::kTracking);
+    EXPECT_EQ(r.accepted, gap == 0) << "gap " << gap;
+    if (gap > 0) EXPECT_TRUE(r.pose_H.isApprox(before.pose_H)) << "the estimate moved on a rejected fit";
+  }
 }
 
 TEST(Tracker, RecoversFromABadPrior) {
