@@ -292,7 +292,9 @@ TEST(Tracker, AFitAfterAGapMustBeAsGoodAsAReacquisition) {
     ASSERT_LT(r.quality, cfg.reinit_quality) << "the scene no longer lands between the two qualities";
     EXPECT_EQ(r.state, TrackState::kTracking);
     EXPECT_EQ(r.accepted, gap == 0) << "gap " << gap;
-    if (gap > 0) EXPECT_TRUE(r.pose_H.isApprox(before.pose_H)) << "the estimate moved on a rejected fit";
+    if (gap > 0) {
+      EXPECT_TRUE(r.pose_H.isApprox(before.pose_H)) << "the estimate moved on a rejected fit";
+    }
   }
 }
 
