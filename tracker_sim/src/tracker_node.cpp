@@ -108,10 +108,10 @@ std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, con
   // capture time of the image that estimate came from, so a consumer that judges freshness by capture
   // time (the controller's liveness, the mode library's rest and velocity estimates) does not take a
   // frozen estimate for a new measurement.
-  const bool coasting = last_result_.state == TrackState::kTracking && !last_result_.accepted;
-  if (!coasting || estimate_capture_utime_ == 0) estimate_capture_utime_ = capture_utime;
+  const bool coasting = last_result_.state == TrackState::kTracking && !last_result_.accepted &&
+                        tracker_.estimate_capture_utime() > 0;
   if (coasting) ++counts_.coasted_frames;
-  pose.capture_utime = estimate_capture_utime_;
+  pose.capture_utime = coasting ? tracker_.estimate_capture_utime() : capture_utime;
   pose.utime = capture_utime + static_cast<int64_t>(cfg_.latency_ms * 1e3);
   pose.frame_seq = counts_.frames;
   const Eigen::Vector3d p = last_result_.pose_H.translation();

@@ -105,6 +105,8 @@ class PoseTracker {
   TrackResult update(const RgbdFrame& frame);
 
   [[nodiscard]] TrackState state() const { return state_; }
+  // Capture time of the frame the current estimate came from (0 if frames carry no capture time).
+  [[nodiscard]] int64_t estimate_capture_utime() const { return estimate_utime_; }
   [[nodiscard]] const TrackerConfig& config() const { return cfg_; }
   [[nodiscard]] const ObjectMesh& mesh() const { return mesh_; }
 

@@ -90,7 +90,6 @@ class TrackerNode {
   std::optional<SceneTruth> last_scene_;
   int64_t last_truth_step_ = -1;
   int64_t last_capture_utime_ = 0;
-  int64_t estimate_capture_utime_ = 0;  // capture time of the image the current estimate came from
   double last_cpu_ms_ = 0;
   void update_sample_counts();
 };
