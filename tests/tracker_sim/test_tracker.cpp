@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -208,6 +209,90 @@ TEST(Tracker, LocksOnTheCubeAsItStartsOnEveryFace) {
       }
     }
   }
+  EXPECT_TRUE(report.empty()) << report;
+}
+
+// The open hand and the stand as sim_driver reports them at the start (the first SIM_TRUTH of a cube run):
+// MuJoCo geom type, group (0 palm, 1 finger, 2 stand), size, centre and orientation (w x y z) in H.
+struct StartGeom {
+  int type, group;
+  double size[3], pos[3], quat[4];
+};
+const StartGeom kOpenHandAndStand[] = {
+    {5, 0, {0.0600, 0.0080, 0.0}, {0.0, 0.0, 0.008}, {1, 0, 0, 0}},
+    {6, 0, {0.0090, 0.0080, 0.0060}, {0.0, 0.040, -0.006}, {1, 0, 0, 0}},
+    {6, 0, {0.0090, 0.0080, 0.0060}, {0.0, -0.040, -0.006}, {1, 0, 0, 0}},
+    {6, 0, {0.0450, 0.0120, 0.0080}, {0.0, 0.0, -0.008}, {1, 0, 0, 0}},
+    {3, 1, {0.0080, 0.0310, 0.0}, {0.04560, 0.0, -0.04713}, {0.98480, 0.0, -0.17366, 0.0}},
+    {3, 1, {0.0090, 0.0225, 0.0}, {0.06390, 0.0, -0.09740}, {0.98480, 0.0, -0.17366, 0.0}},
+    {2, 1, {0.0100, 0.0, 0.0}, {0.06878, 0.0, -0.11957}, {0.98480, 0.0, -0.17366, 0.0}},
+    {3, 1, {0.0080, 0.0310, 0.0}, {-0.04560, 0.0, -0.04713}, {0.0, 0.17366, 0.0, 0.98480}},
+    {3, 1, {0.0090, 0.0225, 0.0}, {-0.06390, 0.0, -0.09740}, {0.0, 0.17366, 0.0, 0.98480}},
+    {2, 1, {0.0100, 0.0, 0.0}, {-0.06878, 0.0, -0.11957}, {0.0, 0.17366, 0.0, 0.98480}},
+    {3, 1, {0.0080, 0.0310, 0.0}, {0.0, 0.05060, -0.04113}, {0.69636, 0.12280, -0.12280, 0.69636}},
+    {3, 1, {0.0090, 0.0225, 0.0}, {0.0, 0.06890, -0.09140}, {0.69636, 0.12280, -0.12280, 0.69636}},
+    {2, 1, {0.0100, 0.0, 0.0}, {0.0, 0.07378, -0.11357}, {0.69636, 0.12280, -0.12280, 0.69636}},
+    {3, 1, {0.0080, 0.0310, 0.0}, {0.0, -0.05060, -0.04113}, {0.69636, -0.12280, -0.12280, -0.69636}},
+    {3, 1, {0.0090, 0.0225, 0.0}, {0.0, -0.06890, -0.09140}, {0.69636, -0.12280, -0.12280, -0.69636}},
+    {2, 1, {0.0100, 0.0, 0.0}, {0.0, -0.07378, -0.11357}, {0.69636, -0.12280, -0.12280, -0.69636}},
+    {6, 2, {0.0360, 0.0280, 0.0150}, {0.0, 0.0, -0.17500}, {1, 0, 0, 0}},  // under the object (x, y added)
+};
+
+// The stack's start: the cube on its stand in the open hand, 5 mm below tracker_sim's default position
+// prior, within 2 deg and 1 mm of its nominal placement (sim_driver --seed). From the prior the wide fit
+// could slide along the faces it sees into a false lock that kept quality 0.5 (a right track scores
+// 0.99): in 2 of 60 stack runs starting on face D it did, 12-18 mm off, and the controller stopped. The
+// search now also starts from the prior shifted along each hand axis, and refines its runners-up, not
+// only its best.
+TEST(Tracker, LocksOnTheCubeOnItsStandBelowThePrior) {
+  const std::string dir = FG_TRACKER_ASSET_DIR;
+  if (!std::filesystem::exists(dir + "/objects.json")) GTEST_SKIP() << "assets not built in " << dir;
+  const ObjectMesh cube = load_object("cube", dir);
+  const Eigen::Isometry3d T_H_C = camera_pose_in_hand(CameraPlacement{});
+  std::string report;
+  int cases = 0;
+  for (int face = 0; face < 6; ++face) {
+    for (uint64_t seed = 101; seed <= 112; ++seed) {
+      SyntheticD415 camera(cube, D415Config{}, T_H_C, seed);
+      PoseTracker dut(cube, camera.intrinsics(), T_H_C);
+      Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+      prior.translation() = Eigen::Vector3d(0.0, 0.0, -0.13);  // tracker_sim's default position prior
+      prior.linear() = cube_face_orientation(face).toRotationMatrix();
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      SceneTruth truth;
+      truth.object_pose_H.linear() = Eigen::AngleAxisd(2.0 * M_PI / 180.0 * u(rng), axis).toRotationMatrix() * prior.linear();
+      truth.object_pose_H.translation() = Eigen::Vector3d(0.001 * u(rng), 0.001 * u(rng), -0.135);
+      for (const StartGeom& g : kOpenHandAndStand) {
+        Occluder o;
+        o.type = static_cast<GeomType>(g.type);
+        o.size = Eigen::Vector3d(g.size[0], g.size[1], g.size[2]);
+        o.pose_H.linear() = Eigen::Quaterniond(g.quat[0], g.quat[1], g.quat[2], g.quat[3]).normalized().toRotationMatrix();
+        o.pose_H.translation() = Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]);
+        if (g.group == 2) o.pose_H.translation().head<2>() += truth.object_pose_H.translation().head<2>();
+        o.colour = g.group == 0 ? Eigen::Vector3f(0.30F, 0.30F, 0.33F)
+                   : g.group == 1 ? Eigen::Vector3f(0.16F, 0.16F, 0.18F)
+                                  : Eigen::Vector3f(0.55F, 0.55F, 0.60F);
+        truth.occluders.push_back(o);
+      }
+      dut.initialize(prior);
+      RgbdFrame frame;
+      TrackResult r;
+      for (int k = 0; k < 30; ++k) {
+        camera.capture(truth, dut.requested_roi(), frame);
+        r = dut.update(frame);
+      }
+      ++cases;
+      const double err_deg = angle_deg(r.pose_H.linear(), truth.object_pose_H.linear());
+      const double err_mm = 1000.0 * (r.pose_H.translation() - truth.object_pose_H.translation()).norm();
+      if (r.state != TrackState::kTracking || err_deg > 3.0 || err_mm > 2.0) {
+        report += "face " + std::to_string(face) + " seed " + std::to_string(seed) + ": " + std::to_string(err_deg) +
+                  " deg, " + std::to_string(err_mm) + " mm, quality " + std::to_string(r.quality) + "\n";
+      }
+    }
+  }
+  EXPECT_EQ(cases, 72);
   EXPECT_TRUE(report.empty()) << report;
 }
 

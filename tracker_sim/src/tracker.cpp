@@ -111,6 +111,7 @@ PoseTracker::PoseTracker(ObjectMesh mesh, const PinholeCamera& cam, const Eigen:
 
 void PoseTracker::build_hypotheses() {
   hypotheses_.clear();
+  hypothesis_offsets_H_.clear();
   axis_rotations_.clear();
   hypotheses_.push_back(Eigen::Matrix3d::Identity());
   const double angles[] = {30, -30, 60, -60, 90, -90, 180};
@@ -123,11 +124,24 @@ void PoseTracker::build_hypotheses() {
       hypotheses_.push_back(R_C_H * R * R_C_H.transpose());
     }
   }
+  // Then the anchor's orientation shifted along each hand axis: a position prior can be off by more than
+  // the wide fit travels (the cube sits on its stand 5 mm below tracker_sim's default prior; from there
+  // the fit slid along the faces in view into a false lock in 2 of 60 stack runs). After the turns: a
+  // re-acquisition starts from the last estimate's position (first: 150 frames for the 36 cases of
+  // Tracker.ReacquiresACubeInTheRightTurn, against 119), and a first acquisition has time.
+  for (int axis : {2, 0, 1}) {
+    for (double s : {-1.0, 1.0}) {
+      hypotheses_.push_back(Eigen::Matrix3d::Identity());
+      hypothesis_offsets_H_.resize(hypotheses_.size(), Eigen::Vector3d::Zero());
+      hypothesis_offsets_H_.back() = s * cfg_.reinit_offset_m * Eigen::Vector3d::Unit(axis);
+    }
+  }
   for (double a : angles) {
     for (int axis = 0; axis < 3; ++axis) {
       hypotheses_.push_back(Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix());
     }
   }
+  hypothesis_offsets_H_.resize(hypotheses_.size(), Eigen::Vector3d::Zero());
   // Global search set: the 24 proper rotations mapping axes to signed axes (box-like objects rest in them),
   // then uniformly random orientations from a fixed seed (spacing about 15 deg for 300).
   global_hypotheses_.clear();
@@ -171,6 +185,7 @@ void PoseTracker::initialize(const Eigen::Isometry3d& prior_pose_H) {
   state_ = TrackState::kInitializing;
   initialized_ = true;
   have_candidate_ = false;
+  runners_up_.clear();
   global_search_ = false;
   next_hypothesis_ = 0;
   search_cycles_ = 0;
@@ -572,6 +587,25 @@ PoseTracker::Registration PoseTracker::disambiguate(const Registration& found, c
   return *best;
 }
 
+void PoseTracker::keep_runners_up(const Registration& best, std::vector<Registration> others) {
+  runners_up_.clear();
+  if (cfg_.search_candidates <= 1) return;
+  std::sort(others.begin(), others.end(), [](const Registration& a, const Registration& b) { return a.quality > b.quality; });
+  // Distinct from the best and from each other (5 deg or 3 mm apart), and a fit at all (a first fit is
+  // coarse: the right pose's once scored 0.29 from the stand-side start, below a false lock's 0.52).
+  auto distinct = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return (a.translation() - b.translation()).norm() > 0.003 ||
+           rotation_angle(a.linear() * b.linear().transpose()) > 5.0 * M_PI / 180.0;
+  };
+  for (const Registration& r : others) {
+    if (static_cast<int>(runners_up_.size()) + 1 >= cfg_.search_candidates) break;
+    if (r.quality <= 0.0 || !distinct(r.T_C_O, best.T_C_O)) continue;
+    bool is_new = true;
+    for (const Eigen::Isometry3d& k : runners_up_) is_new = is_new && distinct(r.T_C_O, k);
+    if (is_new) runners_up_.push_back(r.T_C_O);
+  }
+}
+
 TrackResult PoseTracker::update(const RgbdFrame& frame) {
   if (!initialized_) throw std::logic_error("tracker: update() before initialize()");
   if (frame.depth_mm.rows != cam_.height || frame.depth_mm.cols != cam_.width || frame.colour.size() != frame.depth_mm.size())
@@ -604,6 +638,7 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
       state_ = TrackState::kLost;
       anchor_C_ = estimate_C_;
       have_candidate_ = false;
+      runners_up_.clear();
       next_hypothesis_ = 0;
       search_cycles_ = 0;
       global_search_ = false;
@@ -616,6 +651,7 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
   if (state_ == TrackState::kLost) state_ = TrackState::kReinit;
   Registration best;
   bool have_best = false;
+  std::vector<Registration> others;  // this frame's fits that did not win
   if (have_candidate_) {
     best = register_pose(candidate_C_, cfg_.iterations, false, frame);
     have_best = true;
@@ -629,17 +665,24 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
     if (settled) return r.quality >= best.quality && r.ncc > best.ncc + 0.03;
     return r.quality > best.quality;
   };
-  if (global_search_) {
-    const Registration r = search_global(frame);
-    if (r.n_samples > 0 && better(r)) {
+  auto consider = [&](const Registration& r) {
+    if (better(r)) {
+      if (have_best) others.push_back(best);
       best = r;
       have_best = true;
+    } else {
+      others.push_back(r);
     }
+  };
+  for (const Eigen::Isometry3d& c : runners_up_) consider(register_pose(c, cfg_.iterations, false, frame));
+  if (global_search_) {
+    const Registration r = search_global(frame);
+    if (r.n_samples > 0) consider(r);
   }
   for (int k = 0; k < (global_search_ ? 0 : cfg_.reinit_hypotheses_per_frame); ++k) {
     Eigen::Isometry3d start = anchor_C_;
     start.linear() = hypothesis_rotation(next_hypothesis_);
-    start.translation() = centre;
+    start.translation() = centre + T_C_H_.linear() * hypothesis_offsets_H_[next_hypothesis_ % hypotheses_.size()];
     const size_t count = global_search_ ? global_hypotheses_.size() : hypotheses_.size();
     if (++next_hypothesis_ >= count) {
       next_hypothesis_ = 0;
@@ -649,15 +692,12 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
         top_hypotheses_.clear();
       }
     }
-    const Registration r = register_pose(start, cfg_.reinit_iterations, true, frame);
-    if (better(r)) {
-      best = r;
-      have_best = true;
-    }
+    consider(register_pose(start, cfg_.reinit_iterations, true, frame));
   }
   if (!have_best) return make_result(Registration{}, false);
   candidate_C_ = best.T_C_O;
   have_candidate_ = true;
+  keep_runners_up(best, std::move(others));
   // Acquiring asks more than keeping: a pose that explains only part of what it should see (the rest
   // excused as occluded or missing) is not accepted.
   auto qualifies = [&](const Registration& r) {
@@ -671,6 +711,7 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
   if (good_reinit_frames_ >= cfg_.reinit_good_frames) {
     state_ = TrackState::kTracking;
     global_search_ = false;
+    runners_up_.clear();
     estimate_C_ = best.T_C_O;
     estimate_utime_ = frame.capture_utime;
     velocity_C_ = Eigen::Isometry3d::Identity();

@@ -32,6 +32,13 @@ struct TrackerConfig {
   int iterations = 6;                // Gauss-Newton iterations per tracking frame
   int reinit_iterations = 14;        // per re-initialisation hypothesis
   int reinit_hypotheses_per_frame = 6;
+  // While searching, this many distinct fits (the best and the next best) are refined every frame, not
+  // only the best: a first fit is coarse. In a stack run the right pose's first fit scored 0.01 below a
+  // pose 23 deg off, whose refinement slid 18 mm into a false lock (quality 0.5 for the whole run, where
+  // a right track scores 0.99); kept and refined, the right one won on the next frame.
+  int search_candidates = 3;
+  double reinit_offset_m = 0.006;    // the local search also starts the anchor's orientation this far off
+                                     // its position along each hand axis
   int global_hypotheses = 300;       // random orientations (plus the 24 cube rotations) of the global search
   int global_scores_per_frame = 10;  // orientations scored per frame (depth-only fit, then colour agreement)
   int global_keep = 3;               // best scored orientations refined after each sweep
@@ -134,6 +141,8 @@ class PoseTracker {
   Registration register_pose(const Eigen::Isometry3d& T_C_O_start, int iterations, bool wide, const RgbdFrame& frame,
                              bool allow_colour = true);
   Registration search_global(const RgbdFrame& frame);
+  // Keeps the best of `others` that differ from `best` as runners-up for the next frame (search_candidates).
+  void keep_runners_up(const Registration& best, std::vector<Registration> others);
   void accumulate(const Eigen::Isometry3d& T_C_O, double occ_gate, double bg_gate, bool use_colour,
                   const RgbdFrame& frame, Stats& st) const;
   void build_hypotheses();
@@ -166,7 +175,9 @@ class PoseTracker {
   Eigen::Isometry3d anchor_C_ = Eigen::Isometry3d::Identity();     // re-initialisation centre
   Eigen::Isometry3d candidate_C_ = Eigen::Isometry3d::Identity();  // best hypothesis so far
   bool have_candidate_ = false;
+  std::vector<Eigen::Isometry3d> runners_up_;  // the next best distinct hypotheses, refined every frame
   std::vector<Eigen::Matrix3d> hypotheses_;         // local: relative to the anchor's orientation
+  std::vector<Eigen::Vector3d> hypothesis_offsets_H_;  // local: start offset from the anchor's position, H
   std::vector<Eigen::Matrix3d> global_hypotheses_;  // absolute orientations in H
   std::vector<Eigen::Matrix3d> axis_rotations_;     // the 24 rotations mapping axes onto signed axes
   bool global_search_ = false;
