@@ -18,7 +18,7 @@ Task
   --start FACE|Q       start orientation: cube face A-F or w,x,y,z      (default A)
   --goal FACE|Q        goal orientation: cube face A-F or w,x,y,z       (default B)
   --sequence LIST      a sequence of faces, e.g. F,A,B,C,D,E,F (overrides --goal)
-  --perturb SCHEDULE   perturbations: t:fx,fy,fz[:duration];...  (seconds, N, s)
+  --perturb SCHEDULE   perturbations: t:fx,fy,fz[,tx,ty,tz][:duration];...  (s, N, N m, s)
   --seed S             seed for the simulator's randomisation       (default 1)
 Running
   --clock real|sim     real time (default) or lockstep simulated time (faster, deterministic)
