@@ -206,6 +206,38 @@ TEST(ModesSim, RollNinetyBySwingAndSmallRoll) {
   EXPECT_FALSE(r2.rig->sim().dropped());
 }
 
+// A tilt 3-4 cannot square before 1-2 let go (forced here: a tolerance below the estimate's noise and no
+// difference to square with) ends the action with both pairs holding, unless the action may retreat
+// once: 3-4 let go, 1-2 keep the cube as before the take, and the job plans on from there. Either way
+// the cube stays in the hand.
+TEST(ModesSim, ATiltThreeFourCannotSquareIsLeftToOneTwo) {
+  for (const int retreats : {0, 1}) {
+    Trial r(5);
+    GaitConfig g;
+    g.square_tol = 0.001;
+    g.square_accept = 0.001;
+    g.square_max_difference = 0.0;
+    g.square_retreats = retreats;
+    r.ex = std::make_unique<ModelQExecutor>(r.rig->object_model(), g);
+    grasp(r);
+    const StepResult s = r.rig->act(*r.ex, {Mode::kRotX, 90 * kDeg});
+    EXPECT_FALSE(r.rig->sim().dropped()) << "retreats " << retreats;
+    EXPECT_GT(r.rig->sim().object_hand_contacts(), 0) << "retreats " << retreats;
+    if (retreats == 0) {
+      EXPECT_EQ(s.status, Status::kFailed);
+      EXPECT_NE(s.failure.find("could not square"), std::string::npos) << s.failure;
+    } else {
+      EXPECT_EQ(s.status, Status::kDone) << s.failure;
+      // Held by 1-2 alone afterwards: a yaw stroke turns it with the palm.
+      const Eigen::Quaterniond q0 = r.q();
+      const StepResult y = r.rig->act(*r.ex, {Mode::kRotZ, 10 * kDeg});
+      EXPECT_EQ(y.status, Status::kDone) << y.failure;
+      EXPECT_NEAR(relative_twists(r.q(), q0).z(), 10 * kDeg, 3 * kDeg);
+      EXPECT_FALSE(r.rig->sim().dropped());
+    }
+  }
+}
+
 // A swing that lands well off the square it aimed at (forced here by a swing gain that is wrong and not
 // learned) is squared by 3-4 while 1-2 keep pinching: no re-grasp by 1-2 after the swing.
 TEST(ModesSim, RollLandingOffSquareIsSquaredInThePinch) {

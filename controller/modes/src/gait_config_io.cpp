@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 848, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 856, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -24,6 +24,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("square_timeout_s", &g->square_timeout_s, "");
   b.add("square_max_difference", &g->square_max_difference, "");
   b.add("square_accept", &g->square_accept, "");
+  b.add("square_retreats", &g->square_retreats, "");
   b.add("pair_speed", &g->pair_speed, "");
   b.add("pair_open_s", &g->pair_open_s, "");
   b.add("pair_preapproach", &g->pair_preapproach, "");

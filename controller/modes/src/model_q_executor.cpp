@@ -168,6 +168,7 @@ void ModelQExecutor::start(Job job, int64_t utime, const PoseEstimate& pose, con
   measured_ = false;
   cycles_ = 0;
   progress_ = 0.0;
+  square_retreats_ = 0;
   floor_stops_at_start_ = floor_stops_;
   if (have_pose()) {
     checkpoint_q_ = orientation();
@@ -526,7 +527,20 @@ void ModelQExecutor::plan_square_in_grip(double tol, double gain, bool must_reac
         if (trace_ && std::abs(e) >= tol) trace(fmt("%s: %.1f deg short at the timeout", phase_name_.c_str(), e * 180 / M_PI));
         return true;
       }
-      // 1-2 must not let go of a cube 3-4 cannot hold: stop, holding with both pairs.
+      // 1-2 must not let go of a cube 3-4 cannot hold. Once per action, 3-4 let go instead and the rest
+      // of the plan is dropped: 1-2 hold the cube as they did before 3-4 took it, and the job plans on
+      // from there by feedback (a push while 3-4 took the cube left it 12.6 deg tilted, beyond what 3-4
+      // square, and the run stopped with both pairs holding). Else stop, holding with both pairs.
+      if (square_retreats_ < cfg_.square_retreats) {
+        ++square_retreats_;
+        if (trace_) trace(fmt("%s: %.1f deg left at the timeout: 3-4 let go, 1-2 keep the cube", phase_name_.c_str(), e * 180 / M_PI));
+        phases_.erase(phases_.begin() + 1, phases_.end());
+        plan_grasp_ = GraspState::kBoth;
+        pair_loose_planned_ = false;
+        plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+        plan_wait_rest("3-4 let go: rest", 0.1, 1.0);
+        return true;
+      }
       fail(fmt("3-4 could not square the cube's tilt (%.1f deg left)", e * 180 / M_PI));
       return false;
     }

@@ -67,6 +67,8 @@ struct GaitConfig {
   double square_timeout_s = 2.0;
   double square_max_difference = 0.30;  // rad of 3-4 half-difference
   double square_accept = 0.21;       // rad left at the timeout that is still safe to let go with
+  int square_retreats = 1;           // per action: at that timeout, 3-4 let go and 1-2 keep the cube (the
+                                     // job plans on from there); beyond it, or at 0, the action fails
   double pair_speed = 3.0;
   double pair_open_s = 0.35;         // time for the opened fingers to clear the object
   double pair_preapproach = 0.15;    // rad of spool short of the last light pinch's stop: 1-2 wait there
@@ -356,6 +358,7 @@ class ModelQExecutor : public ModeExecutor {
   Eigen::Quaterniond checkpoint_q_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d start_com_ = Eigen::Vector3d::Zero();
   int cycles_ = 0;
+  int square_retreats_ = 0;        // this action's retreats from a tilt 3-4 could not square
   int max_cycles_ = 0;
   int stalls_ = 0;
   double yaw_rem_open_loop_ = 0.0;  // yaw left to do after a palm stroke planned open loop
