@@ -60,6 +60,8 @@ TEST(TrackerNode, ARejectedFrameRepeatsTheEstimateWithItsOwnCaptureTime) {
   }
   EXPECT_EQ(coasted, 2);
   EXPECT_EQ(dut.counts().coasted_frames, 2);
+  // The repeated estimates are not scored against the jumped truth (20 mm away).
+  EXPECT_LT(dut.counts().max_err_mm, 5.0);
 }
 
 TEST(TrackerNode, PublishesValidPosesWithLatency) {

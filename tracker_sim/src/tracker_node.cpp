@@ -126,8 +126,10 @@ std::optional<fglcm::object_pose_t> TrackerNode::on_frame(int64_t now_utime, con
   pose.n_inliers = last_result_.n_inliers;
   pose.tracking_state = static_cast<int8_t>(last_result_.state);
   if (last_result_.state == TrackState::kLost || last_result_.state == TrackState::kReinit) ++counts_.lost_frames;
-  if (last_result_.state == TrackState::kTracking) {
-    // Scoring only: how far the published estimate is from the truth it was rendered from.
+  if (last_result_.state == TrackState::kTracking && last_result_.accepted) {
+    // Scoring only: how far a fresh estimate is from the truth it was rendered from. A repeated estimate
+    // (coasting) is not scored again: against a newer truth it would count the motion since its own
+    // capture as tracker error.
     const Eigen::Isometry3d& gt = conv->scene.object_pose_H;
     const double e_mm = 1000.0 * (last_result_.pose_H.translation() - gt.translation()).norm();
     const Eigen::AngleAxisd d(last_result_.pose_H.linear().transpose() * gt.linear());

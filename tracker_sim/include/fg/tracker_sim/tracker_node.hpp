@@ -44,7 +44,8 @@ struct NodeCounts {
   int64_t frames_written = 0;    // sample PNG frames written (off the frame path: see SampleWriter)
   int64_t samples_skipped = 0;   // sample frames not taken because the previous one was still being written
   int64_t samples_failed = 0;    // sample frames that could not be written
-  // Scoring against the truth that was rendered (never used by the estimate): frames in TRACKING.
+  // Scoring against the truth that was rendered (never used by the estimate): fresh estimates in TRACKING
+  // (a repeated one, coasted_frames, is not scored again).
   int64_t scored = 0;
   double sum_err_mm = 0;
   double sum_err_deg = 0;
