@@ -64,6 +64,17 @@ RunResult run(const ObjectMesh& mesh, int frames, uint64_t seed, TrackerConfig c
   return out;
 }
 
+// Tracks a still scene for `frames` frames; the last result.
+TrackResult track_still(PoseTracker& dut, SyntheticD415& camera, const SceneTruth& truth, int frames) {
+  RgbdFrame frame;
+  TrackResult r;
+  for (int k = 0; k < frames; ++k) {
+    camera.capture(truth, dut.requested_roi(), frame);
+    r = dut.update(frame);
+  }
+  return r;
+}
+
 RunResult run(const ObjectMesh& mesh, int frames, uint64_t seed, TrackerConfig cfg = {}) {
   return run(mesh, frames, seed, cfg, [](int, SceneTruth&, const Eigen::Isometry3d&) {});
 }
@@ -197,12 +208,7 @@ TEST(Tracker, LocksOnTheCubeAsItStartsOnEveryFace) {
       truth.object_pose_H.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * prior.linear();
       truth.object_pose_H.translation() += Eigen::Vector3d(0.001 * (seed - 2.0), -0.001, -0.005);  // on the stand
       dut.initialize(prior);
-      RgbdFrame frame;
-      TrackResult r;
-      for (int k = 0; k < 20; ++k) {
-        camera.capture(truth, dut.requested_roi(), frame);
-        r = dut.update(frame);
-      }
+      const TrackResult r = track_still(dut, camera, truth, 20);
       const double err = angle_deg(r.pose_H.linear(), truth.object_pose_H.linear());
       if (r.state != TrackState::kTracking || err > 3.0) {
         report += "face " + std::to_string(face) + " seed " + std::to_string(seed) + ": " + std::to_string(err) + " deg\n";
@@ -277,12 +283,7 @@ TEST(Tracker, LocksOnTheCubeOnItsStandBelowThePrior) {
         truth.occluders.push_back(o);
       }
       dut.initialize(prior);
-      RgbdFrame frame;
-      TrackResult r;
-      for (int k = 0; k < 30; ++k) {
-        camera.capture(truth, dut.requested_roi(), frame);
-        r = dut.update(frame);
-      }
+      const TrackResult r = track_still(dut, camera, truth, 30);
       ++cases;
       const double err_deg = angle_deg(r.pose_H.linear(), truth.object_pose_H.linear());
       const double err_mm = 1000.0 * (r.pose_H.translation() - truth.object_pose_H.translation()).norm();
