@@ -18,6 +18,8 @@ Task
   --start FACE|Q       start orientation: cube face A-F or w,x,y,z      (default A)
   --goal FACE|Q        goal orientation: cube face A-F or w,x,y,z       (default B)
   --sequence LIST      a sequence of faces, e.g. F,A,B,C,D,E,F (overrides --goal)
+  --translate 0,DY,DZ  then translate by this from where the grasp left the object, m (y and z only;
+                       the paper's Fig. 8: --goal B --translate 0,-0.018,0)
   --perturb SCHEDULE   perturbations: t:fx,fy,fz[,tx,ty,tz][:duration];...  (s, N, N m, s)
   --seed S             seed for the simulator's randomisation       (default 1)
 Running
@@ -42,7 +44,7 @@ Monitoring: scripts/lcm_spy.sh (lcm-spy with every project type).
 USAGE
 }
 
-object=cube start=A goal=B sequence="" perturb="" seed=1 clock=real driver=sim port="" hw_config=""
+object=cube start=A goal=B sequence="" translate="" perturb="" seed=1 clock=real driver=sim port="" hw_config=""
 out="" lcm_url="" duration="" do_build=1 gait=""
 need() { [ $# -ge 2 ] || { echo "launch.sh: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -52,6 +54,7 @@ while [ $# -gt 0 ]; do
     --start) need "$@"; start="$2"; shift 2 ;;
     --goal) need "$@"; goal="$2"; shift 2 ;;
     --sequence) need "$@"; sequence="$2"; shift 2 ;;
+    --translate) need "$@"; translate="$2"; shift 2 ;;
     --perturb) need "$@"; perturb="$2"; shift 2 ;;
     --seed) need "$@"; seed="$2"; shift 2 ;;
     --clock) need "$@"; clock="$2"; shift 2 ;;
@@ -200,6 +203,7 @@ controller_pid=""
 if [ -x "$bin/controller" ]; then
   goal_args=(--goal "$goal")
   [ -n "$sequence" ] && goal_args=(--sequence "$sequence")
+  [ -n "$translate" ] && goal_args+=(--translate "$translate")
   [ -n "$gait" ] && goal_args+=(--gait "$gait")
   start_proc controller "$bin/controller" --lcm-url "$lcm_url" --clock "$clock" --object "$object" \
     --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out" "${ctl_rt[@]}"
@@ -240,6 +244,7 @@ for i in "${!names[@]}"; do
 done
 goal_flags=(--goal "$goal")
 [ -n "$sequence" ] && goal_flags=(--sequence "$sequence")
+[ -n "$translate" ] && goal_flags+=(--translate "$translate")
 if [ -x "$bin/score_run" ] && [ -f "$out/run.lcmlog" ]; then
   echo "[launch] scoring the run from its log (simulator truth)"
   "$bin/score_run" --log "$out/run.lcmlog" --out "$out" --result "$out/controller_result.json" \

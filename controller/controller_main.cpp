@@ -45,6 +45,7 @@ struct Options {
   std::string goal = "B";
   std::string sequence;
   std::string position;
+  std::string translate;
   std::string out;
   int64_t seed = 1;
   double rate_hz = channels::kControlRateHz;
@@ -164,6 +165,8 @@ int do_main(int argc, char** argv) {
   app.add_option("--goal", o.goal, "goal: face A-F or w,x,y,z");
   app.add_option("--sequence", o.sequence, "sequence of faces, e.g. F,A,B,C,D,E,F (overrides --goal)");
   app.add_option("--position", o.position, "goal position x,y,z in m (translated last)");
+  app.add_option("--translate", o.translate,
+                 "0,dy,dz in m: translate by this from the workspace centre once the last orientation is reached");
   app.add_option("--out", o.out, "folder for controller_result.json");
   app.add_option("--seed", o.seed, "seed (recorded only; the controller is deterministic)");
   app.add_option("--rate", o.rate_hz, "control rate, Hz")->check(CLI::Range(1.0, 1000.0));
@@ -187,6 +190,10 @@ int do_main(int argc, char** argv) {
     goals = o.sequence.empty() ? std::vector<controller::Goal>{controller::parse_orientation_goal(o.goal)}
                                : controller::parse_face_sequence(o.sequence);
     if (!o.position.empty()) goals.back().position = controller::parse_position(o.position);
+    if (!o.translate.empty()) {
+      if (!o.position.empty()) throw std::invalid_argument("--position and --translate exclude each other");
+      goals.back().offset = controller::parse_translation(o.translate);
+    }
     mode_cfg = modes::model_q_config_for(o.object);
     if (!o.gait.empty()) mode_cfg.gait = modes::load_gait_overrides(o.gait, mode_cfg.gait);
     ctl = std::make_unique<controller::ObjectControl>(cfg, goals, modes::make_model_q_executor(mode_cfg));

@@ -73,4 +73,11 @@ Eigen::Vector3d parse_position(const std::string& text) {
   return {p[0], p[1], p[2]};
 }
 
+Eigen::Vector3d parse_translation(const std::string& text) {
+  const auto p = parse_numbers(text, 3, "translation x,y,z");
+  if (p[0] != 0.0) throw std::invalid_argument("translation '" + text + "': x must be 0 (the Model Q translates in y and z only)");
+  if (std::hypot(p[1], p[2]) > 0.03) throw std::invalid_argument("translation '" + text + "' is more than 30 mm");
+  return {p[0], p[1], p[2]};
+}
+
 }  // namespace fg::controller

@@ -463,6 +463,14 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
       request_plan(est, false, est.t, out);
       return;
     }
+    if (goal.offset && !goal.position) {
+      // A translation from the workspace centre: resolved now, x where the object is (not controlled).
+      Eigen::Vector3d p = center_ + *goal.offset;
+      p.x() = est.t.x();
+      goals_[goal_index_].position = p;
+      out->events.push_back(fmt("translation goal: y %.1f z %.1f mm from the workspace centre", goal.offset->y() * 1e3,
+                                goal.offset->z() * 1e3));
+    }
     if (goal.position) {
       phase_ = CS::PHASE_TRANSLATE;
       out->events.push_back(fmt("orientation reached (%.1f deg): translating", err_r / kDeg));

@@ -161,6 +161,12 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
     }
     if (goals.back().position) {
       s.final_pos_err_mm = (end.t - *goals.back().position).norm() * 1e3;
+    } else if (goals.back().offset && grasp_t) {
+      // From where the grasp left the object, in y and z (the hand has no x translation; the controller
+      // leaves x where it is).
+      Eigen::Vector3d d = end.t - (*grasp_t + *goals.back().offset);
+      d.x() = 0.0;
+      s.final_pos_err_mm = d.norm() * 1e3;
     } else if (grasp_t) {
       s.final_pos_err_mm = (end.t - *grasp_t).norm() * 1e3;
     }

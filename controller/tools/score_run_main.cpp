@@ -2,7 +2,7 @@
 // <out>/summary.json, <out>/trajectory.csv and <out>/trajectory.png. ./launch.sh runs it after every run.
 //
 //   score_run --log DIR/run.lcmlog --out DIR [--result DIR/controller_result.json]
-//             [--goal B | --sequence F,A,B] [--position x,y,z] [--object cube] [--start A]
+//             [--goal B | --sequence F,A,B] [--position x,y,z | --translate 0,dy,dz] [--object cube] [--start A]
 //
 // Exit codes: 0 success (goal reached within --success-deg, no drop), 1 not a success (the summary is
 // still written), 2 bad flags, 3 the log cannot be read.
@@ -22,7 +22,7 @@ using namespace fg;
 
 int do_main(int argc, char** argv) {
   log::set_process_name("score_run");
-  std::string log_path, out, result_path, goal = "B", sequence, position, object = "cube", start = "A";
+  std::string log_path, out, result_path, goal = "B", sequence, position, translate, object = "cube", start = "A";
   double success_deg = 5.0, sequence_deg = 8.0;
   CLI::App app{"Score a run from its LCM log (simulator truth)"};
   app.add_option("--log", log_path, "the run's LCM log")->required();
@@ -31,6 +31,7 @@ int do_main(int argc, char** argv) {
   app.add_option("--goal", goal, "goal face A-F or w,x,y,z");
   app.add_option("--sequence", sequence, "face sequence (overrides --goal)");
   app.add_option("--position", position, "goal position x,y,z, m");
+  app.add_option("--translate", translate, "0,dy,dz, m: the task's translation from where the grasp left the object");
   app.add_option("--object", object, "object name");
   app.add_option("--start", start, "start face or w,x,y,z");
   app.add_option("--success-deg", success_deg, "largest final error of a success, deg");
@@ -45,6 +46,7 @@ int do_main(int argc, char** argv) {
     goals = sequence.empty() ? std::vector<controller::Goal>{controller::parse_orientation_goal(goal)}
                              : controller::parse_face_sequence(sequence);
     if (!position.empty()) goals.back().position = controller::parse_position(position);
+    if (!translate.empty()) goals.back().offset = controller::parse_translation(translate);
   } catch (const std::exception& e) {
     FG_LOG_ERROR("%s", e.what());
     return 2;

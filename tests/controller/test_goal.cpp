@@ -28,6 +28,12 @@ TEST(Goal, BadInputIsAClearError) {
   EXPECT_THROW(parse_face_sequence("A,,B"), std::invalid_argument);
   EXPECT_THROW(parse_face_sequence("A,BB"), std::invalid_argument);
   EXPECT_THROW(fg::controller::parse_position("0,0,9"), std::invalid_argument);
+  // Translations: y and z only, at most 30 mm.
+  EXPECT_EQ(fg::controller::parse_translation("0,-0.018,0.002"), Eigen::Vector3d(0.0, -0.018, 0.002));
+  EXPECT_THROW(fg::controller::parse_translation("0.001,0,0"), std::invalid_argument);
+  EXPECT_THROW(fg::controller::parse_translation("0,0.031,0"), std::invalid_argument);
+  EXPECT_THROW(fg::controller::parse_translation("0,nan,0"), std::invalid_argument);
+  EXPECT_THROW(fg::controller::parse_translation("0,-0.018"), std::invalid_argument);
 }
 
 }  // namespace

@@ -206,6 +206,22 @@ TEST(ObjectControl, TranslatesLastToAPositionGoal) {
   EXPECT_NEAR(h.world.t.y(), -0.018, 0.0035);
 }
 
+TEST(ObjectControl, TranslatesByAnOffsetFromWhereTheGraspLeftTheObject) {
+  auto goal = controller::parse_orientation_goal("B");
+  goal.offset = controller::parse_translation("0,-0.018,0");  // the paper's Fig. 8 task
+  controller::ControlConfig cfg;
+  cfg.recovery_tau_mm = 30.0;
+  Harness h({goal}, cfg);
+  const Eigen::Vector3d start = h.world.t;
+  ASSERT_TRUE(h.run(40000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_NEAR(h.world.t.y(), start.y() - 0.018, 0.0035) << h.log();
+  EXPECT_NEAR(h.world.t.z(), start.z(), 0.0035) << h.log();
+  bool resolved = false;
+  for (const auto& e : h.events) resolved = resolved || e.find("translation goal: y -18.0 z 0.0 mm") != std::string::npos;
+  EXPECT_TRUE(resolved) << h.log();
+}
+
 TEST(ObjectControl, RunsAFaceSequence) {
   Harness h(controller::parse_face_sequence("F,A,B,C,D,E,F"));
   h.world.r = cube_face_orientation(5);
