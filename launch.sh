@@ -76,6 +76,10 @@ case "$driver" in sim|hw) ;; *) echo "launch.sh: --driver must be sim or hw" >&2
 if [ -n "$duration" ] && ! [[ "$duration" =~ ^[0-9]+([.][0-9]+)?$ ]]; then
   echo "launch.sh: --duration must be a number of seconds" >&2; exit 2
 fi
+num='-?[0-9]+([.][0-9]+)?'
+if [ -n "$translate" ] && ! [[ "$translate" =~ ^0+([.]0+)?,$num,$num$ ]]; then
+  echo "launch.sh: --translate must be 0,dy,dz in metres (the Model Q translates in y and z only)" >&2; exit 2
+fi
 if [ -n "$gait" ]; then
   [ -f "$gait" ] || { echo "launch.sh: --gait: no such file '$gait'" >&2; exit 2; }
   gait="$(cd "$(dirname "$gait")" && pwd)/$(basename "$gait")"
