@@ -4,8 +4,11 @@
 // servo, and the bus watchdog after a stall.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <thread>
 
 #include "fg/hw_driver/config.hpp"
@@ -40,13 +43,17 @@ struct Rig {
     std::this_thread::sleep_for(5ms);
     dut.start(Clock::now());
   }
-  // Runs bus cycles at the configured rate for `duration`; `each` runs before every cycle.
+  // Runs bus cycles at the configured rate for `duration`; `each` runs before every cycle. Records how
+  // late the latest cycle started (longest_late): a stalled test process misses reply deadlines that the
+  // driver then rightly counts.
   void run(Clock::duration duration, const std::function<void(Clock::time_point)>& each = {}) {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / dut.config().rate_hz));
     auto next = Clock::now();
     const auto end = next + duration;
+    longest_late = Clock::duration::zero();
     while (Clock::now() < end) {
       const auto now = Clock::now();
+      longest_late = std::max(longest_late, now - next);
       if (each) each(now);
       dut.cycle(now);
       next += period;
@@ -73,7 +80,22 @@ struct Rig {
   HandBus bus;
   HandDriver dut;
   std::vector<std::string> log;
+  Clock::duration longest_late = Clock::duration::zero();  // of the last run()
 };
+
+// No bus errors since `before` in the last run(), unless a cycle of it started later than the reply
+// deadline: then the test process itself was stalled (once the whole machine, long enough for a servo's
+// 100 ms bus watchdog to trip), and the timeouts the driver counts are right.
+void expect_no_new_bus_errors(Rig& rig, std::int64_t before) {
+  const std::int64_t errors = rig.dut.status().bus_errors - before;
+  const double late_ms = std::chrono::duration<double, std::milli>(rig.longest_late).count();
+  const std::string last = rig.reports_contain("") ? rig.log.back() : "";
+  if (late_ms < 1e3 * rig.dut.config().reply_timeout_margin_s) {
+    EXPECT_EQ(errors, 0) << last;
+  } else {
+    EXPECT_LE(errors, 8) << "a cycle started " << late_ms << " ms late; " << last;
+  }
+}
 
 CommandIn command(std::int64_t seq, std::array<double, 4> goals, bool torque = true) {
   CommandIn c;
@@ -145,7 +167,7 @@ TEST(HandDriver, FullCommandStatusCycleForFourServos) {
     EXPECT_EQ(s.hardware_error[m], 0);
   }
   EXPECT_EQ(s.last_command_seq, ctl.seq);
-  EXPECT_EQ(s.bus_errors, 0) << (rig.reports_contain("") ? rig.log.back() : "");
+  expect_no_new_bus_errors(rig, 0);
   EXPECT_EQ(s.commands_rejected, 0);
   EXPECT_GT(s.bus_rate_hz, 100.0);  // a floor: hw_driver_bench measures the sustained rate
   // The goal on the wire is the slack offset plus the commanded angle in ticks.
@@ -258,7 +280,7 @@ TEST(HandDriver, EveryInjectedBusFaultIsDetectedCountedReportedAndSurvived) {
   Controller ctl;
   ctl.goals = {0.3, 0.3, 0.3, 0.1};
   rig.run(100ms, [&](Clock::time_point now) { ctl(rig.dut, now); });
-  ASSERT_EQ(rig.dut.status().bus_errors, 0);
+  expect_no_new_bus_errors(rig, 0);
 
   struct Case {
     BusFault fault;
@@ -290,7 +312,7 @@ TEST(HandDriver, EveryInjectedBusFaultIsDetectedCountedReportedAndSurvived) {
   // After the faults stop, cycles are clean again.
   const std::int64_t settled = rig.dut.status().bus_errors;
   rig.run(100ms, [&](Clock::time_point now) { ctl(rig.dut, now); });
-  EXPECT_EQ(rig.dut.status().bus_errors, settled);
+  expect_no_new_bus_errors(rig, settled);
   for (std::size_t m = 0; m < 4; ++m) EXPECT_NEAR(rig.dut.status().present_position[m], ctl.goals[m], 0.01);
 }
 
