@@ -46,7 +46,10 @@ int do_main(int argc, char** argv) {
     goals = sequence.empty() ? std::vector<controller::Goal>{controller::parse_orientation_goal(goal)}
                              : controller::parse_face_sequence(sequence);
     if (!position.empty()) goals.back().position = controller::parse_position(position);
-    if (!translate.empty()) goals.back().offset = controller::parse_translation(translate);
+    if (!translate.empty()) {
+      if (!position.empty()) throw std::invalid_argument("--position and --translate exclude each other");
+      goals.back().offset = controller::parse_translation(translate);
+    }
   } catch (const std::exception& e) {
     FG_LOG_ERROR("%s", e.what());
     return 2;

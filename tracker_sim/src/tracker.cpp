@@ -111,9 +111,8 @@ PoseTracker::PoseTracker(ObjectMesh mesh, const PinholeCamera& cam, const Eigen:
 
 void PoseTracker::build_hypotheses() {
   hypotheses_.clear();
-  hypothesis_offsets_H_.clear();
   axis_rotations_.clear();
-  hypotheses_.push_back(Eigen::Matrix3d::Identity());
+  hypotheses_.push_back({Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()});
   const double angles[] = {30, -30, 60, -60, 90, -90, 180};
   // Turns about the hand's axes first (the modes turn the object about hand z and x, so a track lost
   // mid-action is most likely a turn about one of them), then about the camera's.
@@ -121,7 +120,7 @@ void PoseTracker::build_hypotheses() {
   for (double a : angles) {
     for (int axis = 0; axis < 3; ++axis) {
       const Eigen::Matrix3d R = Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
-      hypotheses_.push_back(R_C_H * R * R_C_H.transpose());
+      hypotheses_.push_back({R_C_H * R * R_C_H.transpose(), Eigen::Vector3d::Zero()});
     }
   }
   // Then the anchor's orientation shifted along each hand axis: a position prior can be off by more than
@@ -131,17 +130,15 @@ void PoseTracker::build_hypotheses() {
   // Tracker.ReacquiresACubeInTheRightTurn, against 119), and a first acquisition has time.
   for (int axis : {2, 0, 1}) {
     for (double s : {-1.0, 1.0}) {
-      hypotheses_.push_back(Eigen::Matrix3d::Identity());
-      hypothesis_offsets_H_.resize(hypotheses_.size(), Eigen::Vector3d::Zero());
-      hypothesis_offsets_H_.back() = s * cfg_.reinit_offset_m * Eigen::Vector3d::Unit(axis);
+      hypotheses_.push_back({Eigen::Matrix3d::Identity(), s * cfg_.reinit_offset_m * Eigen::Vector3d::Unit(axis)});
     }
   }
   for (double a : angles) {
     for (int axis = 0; axis < 3; ++axis) {
-      hypotheses_.push_back(Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix());
+      hypotheses_.push_back(
+          {Eigen::AngleAxisd(a * M_PI / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix(), Eigen::Vector3d::Zero()});
     }
   }
-  hypothesis_offsets_H_.resize(hypotheses_.size(), Eigen::Vector3d::Zero());
   // Global search set: the 24 proper rotations mapping axes to signed axes (box-like objects rest in them),
   // then uniformly random orientations from a fixed seed (spacing about 15 deg for 300).
   global_hypotheses_.clear();
@@ -164,7 +161,7 @@ void PoseTracker::build_hypotheses() {
 
 Eigen::Matrix3d PoseTracker::hypothesis_rotation(size_t index) const {
   if (global_search_) return T_C_H_.linear() * global_hypotheses_[index % global_hypotheses_.size()];
-  return hypotheses_[index % hypotheses_.size()] * anchor_C_.linear();
+  return hypotheses_[index % hypotheses_.size()].R * anchor_C_.linear();
 }
 
 void PoseTracker::initialize_search(const Eigen::Vector3d& prior_position_H) {
@@ -682,7 +679,7 @@ TrackResult PoseTracker::update(const RgbdFrame& frame) {
   for (int k = 0; k < (global_search_ ? 0 : cfg_.reinit_hypotheses_per_frame); ++k) {
     Eigen::Isometry3d start = anchor_C_;
     start.linear() = hypothesis_rotation(next_hypothesis_);
-    start.translation() = centre + T_C_H_.linear() * hypothesis_offsets_H_[next_hypothesis_ % hypotheses_.size()];
+    start.translation() = centre + T_C_H_.linear() * hypotheses_[next_hypothesis_ % hypotheses_.size()].offset_H;
     const size_t count = global_search_ ? global_hypotheses_.size() : hypotheses_.size();
     if (++next_hypothesis_ >= count) {
       next_hypothesis_ = 0;

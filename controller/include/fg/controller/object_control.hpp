@@ -64,11 +64,12 @@ struct ControlConfig {
   // reports a lost track, or the newest motor status is older than status_stale_ms: the controller stops
   // commanding motion at once (the last command stands, so the grasp force stays; the action is paused;
   // PHASE_HOLDING) and resumes the paused action when the inputs are fresh again. Stale for longer than
-  // stale_hold_ms in all: it stops (STOP_STALE_POSE, STOP_LOST_TRACK or STOP_DRIVER_FAULT). 70 ms rides out three missed frames (at 60 Hz the fourth is captured 66.7 ms
-  // after the last one) and, with a tick every 16.7 ms, holds within 87 ms of the tracker's death
-  // (tests/e2e/kill_tracker.sh). The hold rides out a stall of the whole machine: a 2-core VM was seen to
-  // stop every process for 57-95 ms, which, as an immediate stop, ended a real-time run. 1000 ms also gives
-  // the tracker time to re-acquire a track lost in a stall (about 0.7 s seen).
+  // stale_hold_ms in all: it stops (STOP_STALE_POSE, STOP_LOST_TRACK or STOP_DRIVER_FAULT). 70 ms rides out
+  // three missed frames (at 60 Hz the fourth is captured 66.7 ms after the last one) and, with a tick every
+  // 16.7 ms, holds within 87 ms of the tracker's death (tests/e2e/kill_tracker.sh). The hold rides out a
+  // stall of the whole machine: a 2-core VM was seen to stop every process for 57-95 ms, which, as an
+  // immediate stop, ended a real-time run. 1000 ms also gives the tracker time to re-acquire a track lost in
+  // a stall (about 0.7 s seen).
   double pose_stale_ms = 70.0;
   double status_stale_ms = 100.0;
   double stale_hold_ms = 1000.0;    // 0 = stop at once on stale inputs

@@ -176,8 +176,11 @@ class PoseTracker {
   Eigen::Isometry3d candidate_C_ = Eigen::Isometry3d::Identity();  // best hypothesis so far
   bool have_candidate_ = false;
   std::vector<Eigen::Isometry3d> runners_up_;  // the next best distinct hypotheses, refined every frame
-  std::vector<Eigen::Matrix3d> hypotheses_;         // local: relative to the anchor's orientation
-  std::vector<Eigen::Vector3d> hypothesis_offsets_H_;  // local: start offset from the anchor's position, H
+  struct LocalHypothesis {
+    Eigen::Matrix3d R;         // relative to the anchor's orientation (camera frame)
+    Eigen::Vector3d offset_H;  // start offset from the anchor's position, hand frame
+  };
+  std::vector<LocalHypothesis> hypotheses_;         // the local search around the anchor
   std::vector<Eigen::Matrix3d> global_hypotheses_;  // absolute orientations in H
   std::vector<Eigen::Matrix3d> axis_rotations_;     // the 24 rotations mapping axes onto signed axes
   bool global_search_ = false;
