@@ -89,6 +89,18 @@ if [ "$driver" = hw ] && [ "$clock" = sim ]; then
 fi
 
 if [ "$do_build" -eq 1 ]; then "$root/scripts/build.sh"; fi
+# The controller checks the task first (goals, gait, whether the object can be held at the goal), so a
+# task it would refuse is refused here, before anything starts.
+task_args=(--goal "$goal")
+[ -n "$sequence" ] && task_args=(--sequence "$sequence")
+[ -n "$translate" ] && task_args+=(--translate "$translate")
+[ -n "$gait" ] && task_args+=(--gait "$gait")
+if [ -x "$bin/controller" ] && ! check=$("$bin/controller" --check-task --object "$object" --start "$start" \
+    "${task_args[@]}" 2>&1); then
+  echo "launch.sh: the controller refuses this task:" >&2
+  echo "$check" | sed 's/^[0-9:.]* \[controller\] ERROR: bad task: /  /' >&2
+  exit 2
+fi
 "$root/scripts/net_setup.sh" || true
 
 [ -n "$out" ] || out="$root/runs/$(date -u +%Y%m%d-%H%M%S)-$object"
@@ -205,12 +217,8 @@ else
 fi
 controller_pid=""
 if [ -x "$bin/controller" ]; then
-  goal_args=(--goal "$goal")
-  [ -n "$sequence" ] && goal_args=(--sequence "$sequence")
-  [ -n "$translate" ] && goal_args+=(--translate "$translate")
-  [ -n "$gait" ] && goal_args+=(--gait "$gait")
   start_proc controller "$bin/controller" --lcm-url "$lcm_url" --clock "$clock" --object "$object" \
-    --start "$start" "${goal_args[@]}" --seed "$seed" --out "$out" "${ctl_rt[@]}"
+    --start "$start" "${task_args[@]}" --seed "$seed" --out "$out" "${ctl_rt[@]}"
   controller_pid="${pids[-1]}"
 else
   missing+=(controller)
@@ -269,6 +277,6 @@ if [ -f "$out/summary.json" ]; then
   if grep -q '"success": *true' "$out/summary.json"; then exit 0; fi
   exit 1
 fi
-echo "[launch] no summary.json was written (the controller is part of a later step)"
+echo "[launch] no summary.json was written: see the controller's log ($out/controller.log)"
 [ ${#missing[@]} -eq 0 ] || exit 0
 exit 1

@@ -51,6 +51,7 @@ struct Options {
   double rate_hz = channels::kControlRateHz;
   int rt_priority = 0;  // SCHED_FIFO priority of the control loop with --clock real (0: normal scheduling)
   std::string gait;     // JSON file of gait-parameter overrides (empty: the object's defaults)
+  bool check_task = false;  // validate the task (goals, gait, configuration) and exit, touching no bus
 };
 
 void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
@@ -84,6 +85,8 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("max_actions", &c.max_actions, "action limit");
   b.add("no_progress_actions", &c.no_progress_actions, "stop after this many rotations without progress (0 = never)");
   b.add("progress_deg", &c.progress_deg, "what counts as progress toward the goal, deg");
+  b.add("refuse_unholdable_goals", &c.refuse_unholdable_goals,
+        "refuse a goal no orientation the modes hold the object in comes within tau_r_deg of");
 }
 
 // HEALTH code while holding the grasp on stale inputs (warn); a stop reports its STOP_* value (fault).
@@ -160,7 +163,8 @@ int do_main(int argc, char** argv) {
   CLI::App app{"Alg. 3 ObjectControl at a fixed rate over LCM"};
   app.add_option("--lcm-url", o.lcm_url, "LCM URL (default $LCM_DEFAULT_URL or udpm ttl=0)");
   app.add_option("--clock", o.clock, "real | sim (lockstep participant)")->check(CLI::IsMember({"real", "sim"}));
-  app.add_option("--object", o.object, "object name (for the result file)");
+  app.add_option("--object", o.object, "object: its gait and the orientations it can be held in (recorded in the result file)")
+      ->check(CLI::IsMember({"cube", "sphere", "truck", "duck", "bunny"}));
   app.add_option("--start", o.start, "start face or w,x,y,z (for the result file; sim_driver places it)");
   app.add_option("--goal", o.goal, "goal: face A-F or w,x,y,z");
   app.add_option("--sequence", o.sequence, "sequence of faces, e.g. F,A,B,C,D,E,F (overrides --goal)");
@@ -173,6 +177,8 @@ int do_main(int argc, char** argv) {
   app.add_option("--gait", o.gait, "JSON file of gait parameters (keys: GaitConfig field names) over the object's");
   app.add_option("--rt_priority", o.rt_priority, "SCHED_FIFO priority with --clock real (needs root; 0 = normal)")
       ->check(CLI::Range(0, 99));
+  app.add_flag("--check-task", o.check_task,
+               "check the task (goals, gait, configuration) as the controller would, print it and exit: 0 ok, 2 refused");
   binder.add_to_cli(app);
   try {
     app.parse(argc, argv);
@@ -200,6 +206,10 @@ int do_main(int argc, char** argv) {
   } catch (const std::exception& e) {
     FG_LOG_ERROR("bad task: %s", e.what());
     return 2;
+  }
+  if (o.check_task) {
+    std::printf("task ok: object %s, %zu goal(s)\n", o.object.c_str(), goals.size());
+    return 0;
   }
   if (o.clock == "real" && !apply_rt_priority_flag(o.rt_priority)) return 2;
 

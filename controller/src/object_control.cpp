@@ -78,6 +78,20 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     throw std::invalid_argument("ObjectControl: pose_stale_ms and status_stale_ms must be > 0, stale_hold_ms in [0, 10000]");
   if (cfg_.no_progress_actions < 0 || !(cfg_.progress_deg >= 0) || cfg_.progress_deg > 45)
     throw std::invalid_argument("ObjectControl: no_progress_actions must be >= 0 and progress_deg in [0, 45]");
+  if (cfg_.refuse_unholdable_goals) {
+    for (size_t i = 0; i < goals_.size(); ++i) {
+      Eigen::Quaterniond near;
+      const double d = exec_->hold_distance(goals_[i].orientation, &near);
+      if (!(d <= cfg_.tau_r_deg * kDeg)) {
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "goal %zu (%s) cannot be held: the nearest orientation the modes leave the object held in "
+                      "is %.1f deg from it (goal threshold %.1f deg): %.5f,%.5f,%.5f,%.5f",
+                      i + 1, goals_[i].label.c_str(), d / kDeg, cfg_.tau_r_deg, near.w(), near.x(), near.y(), near.z());
+        throw std::invalid_argument(buf);
+      }
+    }
+  }
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
   sigma_rx_ = std::clamp(cfg_.sigma_rx_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
   sigma_t_ = cfg_.sigma_t_mm * 1e-3;

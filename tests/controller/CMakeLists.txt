@@ -1,5 +1,5 @@
 add_executable(controller_tests test_goal.cpp test_object_control.cpp test_scoring.cpp)
-target_link_libraries(controller_tests PRIVATE fg::controller fg::scoring fg::planner_service GTest::gtest_main)
+target_link_libraries(controller_tests PRIVATE fg::controller fg::modes fg::scoring fg::planner_service GTest::gtest_main)
 gtest_discover_tests(controller_tests PROPERTIES LABELS controller DISCOVERY_TIMEOUT 30)
 
 # A gait file that cannot be read stops the controller before it touches the bus, naming the file.
@@ -8,4 +8,16 @@ if(TARGET controller)
            COMMAND controller --clock sim --gait ${CMAKE_CURRENT_BINARY_DIR}/no_such_gait.json)
   set_tests_properties(controller.bad_gait_file PROPERTIES LABELS controller
                        PASS_REGULAR_EXPRESSION "bad task: cannot open config file .*no_such_gait.json")
+endif()
+
+# --check-task: a goal the cube cannot be held in is refused before the bus is touched, naming the
+# nearest one it can; a face goal is accepted.
+if(TARGET controller)
+  add_test(NAME controller.check_task_refuses_an_unholdable_goal
+           COMMAND controller --check-task --object cube --goal 0.17787,-0.86591,-0.20817,0.41860)
+  set_tests_properties(controller.check_task_refuses_an_unholdable_goal PROPERTIES LABELS controller
+                       PASS_REGULAR_EXPRESSION "bad task: goal 1 .* cannot be held: .* 51.0 deg from it")
+  add_test(NAME controller.check_task_accepts_a_face_goal COMMAND controller --check-task --object cube --goal C)
+  set_tests_properties(controller.check_task_accepts_a_face_goal PROPERTIES LABELS controller
+                       PASS_REGULAR_EXPRESSION "^task ok: object cube, 1 goal")
 endif()

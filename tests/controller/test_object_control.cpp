@@ -9,6 +9,7 @@
 #include "fg/common/cube_faces.hpp"
 #include "fg/common/geometry.hpp"
 #include "fg/controller/object_control.hpp"
+#include "fg/modes/model_q_modes.hpp"
 #include "fg/planner/service.hpp"
 
 namespace {
@@ -413,6 +414,45 @@ TEST(ObjectControl, StopsWhenTheObjectLeavesTheHand) {
   h.world.t.z() -= 0.08;  // it fell
   h.run(100);
   EXPECT_EQ(h.dut->stop_reason(), CS::STOP_DROP) << h.log();
+}
+
+// A goal the mode library cannot leave the object held in is refused when the controller is made,
+// naming the nearest orientation it can; faces, and any goal with refuse_unholdable_goals off, are not.
+TEST(ObjectControl, RefusesAGoalTheCubeCannotBeHeldIn) {
+  auto make = [](const controller::ControlConfig& cfg, const std::string& goal, double roll_band = 0.0) {
+    modes::ModelQModesConfig mc = modes::model_q_config_for("cube");
+    mc.gait.goal_roll_band = roll_band;
+    return controller::ObjectControl(cfg, {controller::parse_orientation_goal(goal)}, modes::make_model_q_executor(mc));
+  };
+  auto text = [](const Eigen::Quaterniond& q) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%.9f,%.9f,%.9f,%.9f", q.w(), q.x(), q.y(), q.z());
+    return std::string(buf);
+  };
+  const std::string odd = "0.17787,-0.86591,-0.20817,0.41860";  // 51.0 deg from any held orientation
+  try {
+    make({}, odd);
+    ADD_FAILURE() << "no refusal";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be held"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("51.0 deg"), std::string::npos) << e.what();
+  }
+  for (const char* face : {"A", "B", "C", "D", "E", "F"}) EXPECT_NO_THROW(make({}, face)) << face;
+  // Face B yawed 30 deg: held. Rolled 10 deg about hand x as well: held only with a goal roll band.
+  const Eigen::Quaterniond yawed =
+      Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ())) * cube_face_orientation(1);
+  const Eigen::Quaterniond rolled = Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ())) *
+                                    Eigen::Quaterniond(Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitX())) *
+                                    cube_face_orientation(1);
+  EXPECT_NO_THROW(make({}, text(yawed)));
+  EXPECT_THROW(make({}, text(rolled)), std::invalid_argument);
+  EXPECT_NO_THROW(make({}, text(rolled), 0.28));
+  controller::ControlConfig off;
+  off.refuse_unholdable_goals = false;
+  EXPECT_NO_THROW(make(off, odd));
+  // An object with no faces to square can be held at any orientation.
+  EXPECT_NO_THROW(controller::ObjectControl({}, {controller::parse_orientation_goal(odd)},
+                                            modes::make_model_q_executor(modes::model_q_config_for("sphere"))));
 }
 
 TEST(ObjectControl, RejectsABadConfiguration) {

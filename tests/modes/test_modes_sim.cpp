@@ -238,6 +238,40 @@ TEST(ModesSim, ATiltThreeFourCannotSquareIsLeftToOneTwo) {
   }
 }
 
+// A roll right after a yaw that left the palm far from zero: the cube is square to 1-2 and 40 deg off
+// square to 3-4, which squeezed it out of the hand when they took it so (the stack's random goals, yaw
+// 38-55 deg then a roll). The palm turns back first with 1-2 pinching; the roll then lands, about hand x,
+// with the yaw undone (roll_palm_back_pair). With the turn back disabled the same roll drops the cube.
+TEST(ModesSim, ARollWithThePalmFarFromZeroTurnsItBackWithOneTwoFirst) {
+  // At the stack's pose latency (3 frames), like the characterization that found it.
+  auto run = [](double yaw, const GaitConfig& g, Eigen::Quaterniond* q0, Eigen::Quaterniond* q1) {
+    RigConfig rc;
+    rc.seed = 1;
+    rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
+    SimRig rig(rc);
+    ModelQExecutor ex(rig.object_model(), g);
+    EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
+    EXPECT_EQ(rig.act(ex, {Mode::kRotZ, yaw * kDeg}).status, Status::kDone);
+    *q0 = to_eigen(rig.sim().object_state().pose.orientation);
+    const StepResult s = rig.act(ex, {Mode::kRotX, 90 * kDeg});
+    *q1 = to_eigen(rig.sim().object_state().pose.orientation);
+    EXPECT_TRUE(s.status == Status::kDone || rig.sim().dropped()) << s.failure;
+    return !rig.sim().dropped();
+  };
+  Eigen::Quaterniond q0, q1;
+  for (const double yaw : {40.0, -40.0}) {
+    EXPECT_TRUE(run(yaw, GaitConfig{}, &q0, &q1)) << yaw;
+    // Square to the hand again and rolled 90 deg about hand x: the yaw is undone.
+    const Eigen::Quaterniond back = Eigen::Quaterniond(Eigen::AngleAxisd(-yaw * kDeg, Eigen::Vector3d::UnitZ())) * q0;
+    EXPECT_NEAR(relative_twists(q1, back).x(), 90 * kDeg, 5 * kDeg) << yaw;
+    EXPECT_LT(q1.angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(90 * kDeg, Eigen::Vector3d::UnitX())) * back),
+              6 * kDeg) << yaw;
+  }
+  GaitConfig never;
+  never.roll_palm_back_pair = 10.0;  // 3-4 take the cube where it is
+  EXPECT_FALSE(run(40.0, never, &q0, &q1)) << "the take 40 deg off square no longer drops the cube: retune the test";
+}
+
 // A swing that lands well off the square it aimed at (forced here by a swing gain that is wrong and not
 // learned) is squared by 3-4 while 1-2 keep pinching: no re-grasp by 1-2 after the swing.
 TEST(ModesSim, RollLandingOffSquareIsSquaredInThePinch) {

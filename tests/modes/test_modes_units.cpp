@@ -93,6 +93,50 @@ TEST(Angles, TiltFromSquare) {
   EXPECT_NEAR(tilt_about_xy(q).y(), 4 * kDeg, 1e-9);
 }
 
+// The orientations the modes leave a cube held in: a face normal level (1-2's axle), rolled about it at
+// most the landing band from square, any yaw.
+TEST(Angles, CubeHoldDistance) {
+  constexpr double kDeg = M_PI / 180.0;
+  const double band = GaitConfig{}.landing_band;
+  using Eigen::AngleAxisd;
+  using Eigen::Quaterniond;
+  using Eigen::Vector3d;
+  auto rz = [](double a) { return Quaterniond(AngleAxisd(a, Vector3d::UnitZ())); };
+  auto rx = [](double a) { return Quaterniond(AngleAxisd(a, Vector3d::UnitX())); };
+  auto ry = [](double a) { return Quaterniond(AngleAxisd(a, Vector3d::UnitY())); };
+  // Every face pair pinched, at any yaw, and rolls within the band.
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; b < 4; ++b) {
+      for (const double yaw : {0.0, 0.4, -2.0, 3.1}) {
+        for (const double roll : {0.0, 10 * kDeg, -band + 1e-6}) {
+          const Quaterniond q = rz(yaw) * rx(roll) * rz(a * M_PI / 2) * rx(b * M_PI / 2);
+          EXPECT_NEAR(cube_hold_distance(q, band), 0.0, 1e-6) << a << " " << b << " " << yaw << " " << roll;
+        }
+      }
+    }
+  }
+  // Rolled 5 deg past the band: 5 deg away, about hand x or (another face pair pinched) hand y.
+  EXPECT_NEAR(cube_hold_distance(rz(0.3) * rx(band + 5 * kDeg), band), 5 * kDeg, 1e-6);
+  EXPECT_NEAR(cube_hold_distance(ry(band + 5 * kDeg), band), 5 * kDeg, 1e-6);
+  // 45 deg about both hand x and y: no face normal is anywhere near level.
+  const Quaterniond odd = rx(45 * kDeg) * ry(45 * kDeg);
+  Quaterniond near;
+  const double d = cube_hold_distance(odd, band, &near);
+  EXPECT_GT(d, 20 * kDeg);
+  // The nearest is held (distance 0) and about d away.
+  EXPECT_NEAR(cube_hold_distance(near, band), 0.0, 1e-6);
+  EXPECT_NEAR(near.angularDistance(odd), d, 2 * kDeg);
+  // The executor uses it for a cube, with the gait's goal band (default: square orientations only), and
+  // holds anything for an object with no faces to square.
+  GaitConfig g;
+  g.goal_roll_band = band;
+  EXPECT_NEAR(ModelQExecutor(object_model_for("cube"), g).hold_distance(odd), d, 1e-12);
+  const Quaterniond rolled = rz(0.5) * rx(10 * kDeg);
+  EXPECT_NEAR(ModelQExecutor(object_model_for("cube"), g).hold_distance(rolled), 0.0, 1e-9);
+  EXPECT_NEAR(ModelQExecutor(object_model_for("cube")).hold_distance(rolled), 10 * kDeg, 1e-9);
+  EXPECT_EQ(ModelQExecutor(object_model_for("sphere"), gait_for("sphere")).hold_distance(odd), 0.0);
+}
+
 TEST(Angles, TwistAndWrap) {
   const Eigen::Quaterniond rz(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
   const Eigen::Quaterniond rx(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitX()));

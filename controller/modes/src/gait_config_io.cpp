@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 856, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 880, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -29,6 +29,8 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open_s", &g->pair_open_s, "");
   b.add("pair_preapproach", &g->pair_preapproach, "");
   b.add("pair_open_to_preapproach", &g->pair_open_to_preapproach, "");
+  b.add("roll_palm_back_pair", &g->roll_palm_back_pair, "");
+  b.add("goal_roll_band", &g->goal_roll_band, "");
   b.add("grasp_pair_first", &g->grasp_pair_first, "");
   b.add("finger_open", &g->finger_open, "");
   b.add("finger_approach_speed", &g->finger_approach_speed, "");

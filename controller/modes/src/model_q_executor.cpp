@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -317,6 +318,42 @@ double planar_residual(const Eigen::Matrix3d& R, int a, int b, double period) {
   return angle - period * std::round(angle / period);
 }
 }  // namespace
+
+double cube_hold_distance(const Eigen::Quaterniond& orientation, double roll_band, Eigen::Quaterniond* nearest) {
+  const Eigen::Matrix3d R = orientation.normalized().toRotationMatrix();
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Matrix3d best_near = R;
+  // The 24 symmetries: signed permutation matrices of determinant +1.
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const auto& pm : perms) {
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+      for (int i = 0; i < 3; ++i) S(pm[i], i) = (signs >> i) & 1 ? -1.0 : 1.0;
+      if (S.determinant() < 0.0) continue;
+      // M = R S = Rz(yaw) Ry(pitch) Rx(roll), extrinsic X-Y-Z.
+      const Eigen::Matrix3d M = R * S;
+      const double pitch = std::asin(std::clamp(-M(2, 0), -1.0, 1.0));
+      const double roll = std::atan2(M(2, 1), M(2, 2));
+      const double yaw = std::atan2(M(1, 0), M(0, 0));
+      const double excess = std::max(0.0, std::abs(roll) - roll_band);
+      const double d = std::hypot(pitch, excess);
+      if (d < best) {
+        best = d;
+        const double kept = std::clamp(roll, -roll_band, roll_band);
+        best_near = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(kept, Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix() *
+                    S.transpose();
+      }
+    }
+  }
+  if (nearest) *nearest = Eigen::Quaterniond(best_near).normalized();
+  return best;
+}
+
+double ModelQExecutor::hold_distance(const Eigen::Quaterniond& orientation, Eigen::Quaterniond* nearest) const {
+  if (object_.yaw_period <= 0.0) return ModeExecutor::hold_distance(orientation, nearest);
+  return cube_hold_distance(orientation, cfg_.goal_roll_band, nearest);
+}
 
 double ModelQExecutor::yaw_residual() const {
   if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
@@ -794,6 +831,11 @@ void ModelQExecutor::plan_yaw_regrasp() {
 void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   cycle_target_ = cycle_target;
   cycle_q0_ = orientation();
+  // Far off square to 3-4, the object turns back with the palm while 1-2 pinch it (gait comment).
+  if (plan_grasp_ == GraspState::kPair && std::abs(palm()) > cfg_.roll_palm_back_pair) {
+    if (trace_) trace(fmt("roll: palm at %.1f deg: back to zero with 1-2 before 3-4 take", palm() * 180 / M_PI));
+    plan_palm([] { return 0.0; }, "roll: palm to zero, 1-2 pinching");
+  }
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
   // (Partly open only with the palm at zero: turning it, the pads would sweep round the object.)
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair(std::abs(palm()) <= cfg_.palm_tol);

@@ -85,6 +85,12 @@ struct ControlConfig {
   // the task time limit. 0 = never.
   int no_progress_actions = 10;
   double progress_deg = 1.0;
+  // A goal farther than tau_r from every orientation the mode library can leave the object held in
+  // (ModeExecutor::hold_distance: for the cube, a square orientation at any yaw, or rolled about 1-2's
+  // axle at most the gait's goal_roll_band from one) is refused when the controller is made, before
+  // anything moves. Off, such a goal is tried: of 10 random goals (seeds 1001-1010), none was reached
+  // and 6 ended with the cube dropped.
+  bool refuse_unholdable_goals = true;
 };
 
 // Inputs of one tick. Each sample carries the stack time it was published at.

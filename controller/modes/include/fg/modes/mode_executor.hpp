@@ -73,6 +73,13 @@ class ModeExecutor {
   virtual MotorCommand hold(const MotorStatus& motors) const = 0;
   // Finger-gait regrasps performed so far (hand-overs between the opposing pairs).
   virtual int64_t regrasps() const = 0;
+  // How far (rad) an orientation (hand frame) is from the nearest one the modes can leave the object
+  // held in, and that nearest orientation; 0 (and the orientation itself) where any can be. The
+  // controller refuses a goal farther than its goal threshold: no sequence of actions ends within it.
+  virtual double hold_distance(const Eigen::Quaterniond& orientation, Eigen::Quaterniond* nearest = nullptr) const {
+    if (nearest) *nearest = orientation;
+    return 0.0;
+  }
 };
 
 }  // namespace fg::modes

@@ -77,6 +77,18 @@ struct GaitConfig {
   // anyway), if the object has turned only about the pinch axle since that light pinch (its extent
   // along the axle is the same): the placement starts sooner.
   bool pair_open_to_preapproach = true;
+  // A roll with the palm turned farther than this from zero (the object square to 1-2, so this far off
+  // square to 3-4) first turns the palm back with 1-2 still pinching, the object with it; 3-4 then take
+  // it square. Taken as it was, 3-4 squeezed a cube 40 deg off square out of the hand (yaw 40 deg, then
+  // roll 90: dropped, seed 1; at 30 deg it slipped square). rad.
+  double roll_palm_back_pair = 0.26;
+  // The goals a cube can be brought to (hold_distance): square orientations at any yaw, and rolled at
+  // most this far (rad) from square about 1-2's axle. The landing band holds such a roll, but a later
+  // regrasp or take squares it again, so it has to come last with only palm strokes after it, an order
+  // the z-x-z plans do not keep: goals rolled 16 deg (the nearest held orientations to 10 random goals,
+  // seeds 1001-1010, through the stack) were reached twice and dropped five times; at 0 the same 10
+  // goals' nearest square orientations are reached as face goals are.
+  double goal_roll_band = 0.0;
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
@@ -233,6 +245,16 @@ struct InputRejects {
   int64_t bad_action = 0;
 };
 
+// The orientations the Model Q's modes leave a cube held in: 1-2 pinch two opposite faces, their axle
+// horizontal, so some face normal lies in the hand's x-y plane (no mode tilts it out: neither pinch
+// axle turns the cube about hand y); rolled about that axle at most roll_band from a square (at most
+// the gait's landing band: 3-4 cannot take a cube tilted near 45 deg), yawed anyhow (palm, regrasps).
+// That is Rz(yaw) Rx(roll) S, S one of the cube's 24 symmetries, |roll| <= roll_band. Returns the
+// distance (rad) of R from that set, as the pitch and the roll beyond the band of the best S
+// (sqrt(pitch^2 + excess^2): the geodesic distance to the set for small values), and the nearest
+// member if asked.
+double cube_hold_distance(const Eigen::Quaterniond& orientation, double roll_band, Eigen::Quaterniond* nearest = nullptr);
+
 enum class GraspState { kOpen, kPair, kFingers, kBoth };
 const char* to_string(GraspState g);
 
@@ -246,6 +268,8 @@ class ModelQExecutor : public ModeExecutor {
   StepResult step(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors) override;
   MotorCommand hold(const MotorStatus& motors) const override;
   int64_t regrasps() const override { return regrasps_; }
+  // For a cube (yaw_period > 0): cube_hold_distance with goal_roll_band; else 0.
+  double hold_distance(const Eigen::Quaterniond& orientation, Eigen::Quaterniond* nearest = nullptr) const override;
 
   // Extensions beyond the lead's interface (used by tools and tests).
   bool busy() const { return busy_; }
