@@ -410,7 +410,7 @@ TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {
 // The truck under the stack's own pose latency (the tracker publishes 35 ms after capture: 3 frames):
 // grasped and held, then a palm-stroke yaw. (Placing it by a controlled slip before the pinch ran away at
 // this latency and dropped it before the first action.)
-TEST(ModesSim, TruckIsGraspedAtTheTrackersLatencyAndYaws) {
+TEST(ModesSim, TruckIsGraspedAtTheTrackersLatencyYawsAndRefusesWhatDropsIt) {
   RigConfig rc;
   rc.object = "truck";
   rc.seed = 2;
@@ -425,6 +425,21 @@ TEST(ModesSim, TruckIsGraspedAtTheTrackersLatencyAndYaws) {
   const StepResult s = rig.act(ex, {Mode::kRotZ, 25 * kDeg});
   ASSERT_EQ(s.status, Status::kDone) << s.failure;
   EXPECT_NEAR(relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0).z(), 25 * kDeg, 5 * kDeg);
+  EXPECT_FALSE(rig.sim().dropped());
+  // What its gait cannot do is refused before anything moves (a roll goal dropped it through the stack),
+  // and the truck stays where it is, held.
+  const Eigen::Quaterniond q1 = to_eigen(rig.sim().object_state().pose.orientation);
+  for (const Action a : {Action{Mode::kRotX, 90 * kDeg}, Action{Mode::kRotZ, 40 * kDeg}}) {
+    const StepResult r = rig.act(ex, a);
+    EXPECT_EQ(r.status, Status::kFailed);
+    EXPECT_NE(r.failure.find("not with the truck"), std::string::npos) << r.failure;
+  }
+  EXPECT_EQ(ex.grasp_state(), GraspState::kPair);
+  rig.idle(ex, 1.0);
+  EXPECT_LT(to_eigen(rig.sim().object_state().pose.orientation).angularDistance(q1), 1.5 * kDeg);
+  EXPECT_FALSE(rig.sim().dropped());
+  // Within the palm's range a yaw still goes (25 + 20 deg < 53).
+  EXPECT_EQ(rig.act(ex, {Mode::kRotZ, 20 * kDeg}).status, Status::kDone);
   EXPECT_FALSE(rig.sim().dropped());
 }
 

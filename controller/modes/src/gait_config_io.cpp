@@ -32,6 +32,9 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("roll_palm_back_pair", &g->roll_palm_back_pair, "");
   b.add("goal_roll_band", &g->goal_roll_band, "");
   b.add("grasp_pair_first", &g->grasp_pair_first, "");
+  b.add("can_roll", &g->can_roll, "");
+  b.add("can_regrasp", &g->can_regrasp, "");
+  b.add("can_translate", &g->can_translate, "");
   b.add("finger_open", &g->finger_open, "");
   b.add("finger_approach_speed", &g->finger_approach_speed, "");
   b.add("finger_contact_current", &g->finger_contact_current, "");

@@ -149,6 +149,24 @@ void ModelQExecutor::begin_action(const Action& action, int64_t utime, const Pos
     fail("invalid action: " + why);
     return;
   }
+  // A valid action this object's gait cannot do without dropping it: refused before anything moves.
+  if (job == Job::kRoll && !cfg_.can_roll) {
+    why = "rolls";
+  } else if ((job == Job::kTransY || job == Job::kTransZ) && !cfg_.can_translate) {
+    why = "translations (fingers 3-4 cannot hold it alone)";
+  } else if (job == Job::kYaw && !cfg_.can_regrasp && std::isfinite(motors.position[kPalm]) &&
+             std::abs(motors.position[kPalm] + action.magnitude) > cfg_.palm_limit + cfg_.palm_tol) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "yaw regrasps (palm at %.1f deg, %+.1f deg more is past its %.0f deg limit)",
+                  motors.position[kPalm] * 180 / M_PI, action.magnitude * 180 / M_PI, cfg_.palm_limit * 180 / M_PI);
+    why = buf;
+  }
+  if (!why.empty()) {
+    now_ = utime;
+    failed_ = false;
+    fail("not with the " + object_.name + ": its gait has no " + why + " that keep it in the hand");
+    return;
+  }
   action_ = action;
   start(job, utime, pose, motors);
 }

@@ -40,6 +40,13 @@ GaitConfig gait_for(const std::string& name) {
   // The truck's placement by a controlled slip down 3-4's pads runs away at the tracker's latency (three
   // frames) and drops it before the first action; pinched where 3-4 hold it, it is grasped.
   if (name == "truck") g.place_before_pinch = false;
+  // Their swings and yaw regrasps drop them; 3-4 cannot hold the duck or the bunny alone (the table in
+  // controller/modes/README.md).
+  if (name == "truck" || name == "duck" || name == "bunny") {
+    g.can_roll = false;
+    g.can_regrasp = false;
+  }
+  if (name == "duck" || name == "bunny") g.can_translate = false;
   return g;
 }
 

@@ -92,6 +92,13 @@ struct GaitConfig {
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
+  // What the object's gait can do without dropping it. An action it cannot do is refused when it begins
+  // (kFailed, nothing moves, the grasp held), so the controller stops with the object in the hand. The
+  // truck, duck and bunny drop in swings and in yaw regrasps, and 3-4 cannot hold the duck or the bunny
+  // alone (controller/modes/README.md, "The other objects"): a roll goal dropped each of them (seed 1).
+  bool can_roll = true;
+  bool can_regrasp = true;     // yaw past the palm's range (else only palm strokes within +-palm_limit)
+  bool can_translate = true;   // y and z (3-4 hold the object alone)
   // Fingers 3-4 (motors 1, 2), rad of spool / A / rad/s.
   double finger_open = -0.05;
   double finger_approach_speed = 1.5;
