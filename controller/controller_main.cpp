@@ -85,6 +85,7 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("max_actions", &c.max_actions, "action limit");
   b.add("no_progress_actions", &c.no_progress_actions, "stop after this many rotations without progress (0 = never)");
   b.add("progress_deg", &c.progress_deg, "what counts as progress toward the goal, deg");
+  b.add("progress_mm", &c.progress_mm, "what counts as progress of a translation toward its target, mm");
   b.add("refuse_unholdable_goals", &c.refuse_unholdable_goals,
         "refuse a goal no orientation the modes hold the object in comes within tau_r_deg of");
 }

@@ -76,8 +76,10 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
   if (!(cfg_.pose_stale_ms > 0) || !(cfg_.status_stale_ms > 0) || !(cfg_.stale_hold_ms >= 0) ||
       cfg_.stale_hold_ms > 10000)
     throw std::invalid_argument("ObjectControl: pose_stale_ms and status_stale_ms must be > 0, stale_hold_ms in [0, 10000]");
-  if (cfg_.no_progress_actions < 0 || !(cfg_.progress_deg >= 0) || cfg_.progress_deg > 45)
-    throw std::invalid_argument("ObjectControl: no_progress_actions must be >= 0 and progress_deg in [0, 45]");
+  if (cfg_.no_progress_actions < 0 || !(cfg_.progress_deg >= 0) || cfg_.progress_deg > 45 || !(cfg_.progress_mm >= 0) ||
+      cfg_.progress_mm > 10)
+    throw std::invalid_argument(
+        "ObjectControl: no_progress_actions must be >= 0, progress_deg in [0, 45] and progress_mm in [0, 10]");
   if (cfg_.refuse_unholdable_goals) {
     for (size_t i = 0; i < goals_.size(); ++i) {
       Eigen::Quaterniond near;
@@ -271,6 +273,7 @@ void ObjectControl::begin_goal(TickOutput* out) {
   step_ = Step::kNeedPlan;
   best_err_rad_ = std::numeric_limits<double>::infinity();
   actions_without_progress_ = 0;
+  trans_progress_phase_ = -1;
   out->events.push_back("goal " + std::to_string(goal_index_ + 1) + "/" + std::to_string(goals_.size()) + ": " +
                         goals_[goal_index_].label);
 }
@@ -408,6 +411,33 @@ void ObjectControl::on_action_done(const Estimate& before, const Estimate& after
     }
   } else {
     out->events.push_back(fmt("  moved %.1f mm", (after.t - before.t).norm() * 1e3));
+    // Distance to what this translation was for (the target the phase plans toward).
+    double err;
+    const Goal& goal = goals_[goal_index_];
+    if (phase_ == CS::PHASE_TRANSLATE && goal.position) {
+      err = (*goal.position - after.t).norm();
+    } else {
+      Eigen::Vector3d off = after.t - center_;
+      off.x() = 0.0;
+      err = off.norm();
+    }
+    if (trans_progress_phase_ != phase_) {
+      trans_progress_phase_ = phase_;
+      best_trans_err_m_ = std::numeric_limits<double>::infinity();
+      translations_without_progress_ = 0;
+    }
+    if (err < best_trans_err_m_ - cfg_.progress_mm * 1e-3) {
+      best_trans_err_m_ = err;
+      translations_without_progress_ = 0;
+    } else if (cfg_.no_progress_actions > 0 && ++translations_without_progress_ >= cfg_.no_progress_actions) {
+      active_mode_ = PT::MODE_NONE;
+      stop(CS::STOP_NO_PROGRESS,
+           fmt("no progress in %.0f translations (best %.1f mm from the target, now %.1f mm): the object does not "
+               "move that way any more",
+               static_cast<double>(translations_without_progress_), best_trans_err_m_ * 1e3, err * 1e3),
+           out);
+      return;
+    }
   }
   active_mode_ = PT::MODE_NONE;
   step_ = Step::kNeedPlan;
@@ -467,6 +497,7 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
     if (err_r > cfg_.tau_r_deg * kDeg) {
       if (off.norm() * 1e3 > cfg_.recovery_tau_mm) {
         phase_ = CS::PHASE_RECOVER;
+        trans_progress_phase_ = -1;  // a fresh recovery counts its progress afresh
         ++n_recoveries_;
         out->events.push_back(fmt("recovery: object %.1f mm from the workspace centre", off.norm() * 1e3));
         Eigen::Vector3d target = center_;

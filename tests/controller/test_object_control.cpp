@@ -58,9 +58,9 @@ class FakeExecutor : public modes::ModeExecutor {
       w_->r = Eigen::Quaterniond(rot_x(eff_ * action_.magnitude)) * w_->r;
       w_->t.y() += drift_;
     } else if (action_.mode == modes::Mode::kTransY) {
-      w_->t.y() += 0.9 * action_.magnitude;
+      w_->t.y() += trans_eff * action_.magnitude;
     } else if (action_.mode == modes::Mode::kTransZ) {
-      w_->t.z() += 0.9 * action_.magnitude;
+      w_->t.z() += trans_eff * action_.magnitude;
     }
     action_ = {};
     return r;
@@ -68,6 +68,7 @@ class FakeExecutor : public modes::ModeExecutor {
   modes::MotorCommand hold(const modes::MotorStatus&) const override { return {}; }
   int64_t regrasps() const override { return regrasps_; }
   int actions_ = 0;
+  double trans_eff = 0.9;           // fraction of a translation achieved
   std::vector<int64_t> step_times;  // the utime of every step() call
   std::vector<int> step_action;     // and the action it stepped (0: the grasp)
   bool acting() const { return action_.mode != modes::Mode::kNone && ticks_left_ > 1; }
@@ -348,6 +349,29 @@ TEST(ObjectControl, StopsWhenRotationsMakeNoProgress) {
   Harness ok({controller::parse_orientation_goal("B")});
   ASSERT_TRUE(ok.run(20000));
   EXPECT_EQ(ok.dut->phase(), CS::PHASE_DONE) << ok.log();
+}
+
+// Translations that no longer move the object (a sphere at its grip floor was sent down 460 times)
+// stop the controller after no_progress_actions of them, in recovery and in the translate phase.
+TEST(ObjectControl, StopsWhenTranslationsMakeNoProgress) {
+  controller::ControlConfig cfg;
+  cfg.recovery_tau_mm = 4.0;
+  cfg.sigma_rz_deg = cfg.sigma_rx_deg = 15.0;
+  Harness rec({controller::parse_orientation_goal("C")}, cfg, 0.9, 1.5);
+  rec.exec->trans_eff = 0.0;
+  rec.run(40000);
+  EXPECT_EQ(rec.dut->stop_reason(), CS::STOP_NO_PROGRESS) << rec.log();
+  EXPECT_GT(rec.dut->last_status().n_recoveries, 0) << rec.log();
+  EXPECT_NE(rec.log().find("no progress in 10 translations"), std::string::npos) << rec.log();
+
+  auto goal = controller::parse_orientation_goal("A");
+  goal.position = Eigen::Vector3d(0.0, -0.018, -0.1);
+  Harness tr({goal});
+  tr.exec->trans_eff = 0.0;
+  tr.run(40000);
+  EXPECT_EQ(tr.dut->stop_reason(), CS::STOP_NO_PROGRESS) << tr.log();
+  EXPECT_LE(tr.dut->last_status().n_actions, 12) << tr.log();
+  EXPECT_NE(tr.log().find("no progress in 10 translations (best 17."), std::string::npos) << tr.log();
 }
 
 TEST(ObjectControl, RidesOutThreeMissedFrames) {

@@ -85,6 +85,10 @@ struct ControlConfig {
   // the task time limit. 0 = never.
   int no_progress_actions = 10;
   double progress_deg = 1.0;
+  // The same for translations, in recovery and in the translate phase: no_progress_actions of them in a
+  // row that bring the object no closer (by progress_mm) stop the controller. A sphere that crept up the
+  // pads in a roll was sent down 2 mm at a time from its grip floor 460 times, until the task limit.
+  double progress_mm = 0.5;
   // A goal farther than tau_r from every orientation the mode library can leave the object held in
   // (ModeExecutor::hold_distance: for the cube, a square orientation at any yaw, or rolled about 1-2's
   // axle at most the gait's goal_roll_band from one) is refused when the controller is made, before
@@ -177,6 +181,11 @@ class ObjectControl {
   int goals_reached_ = 0;
   double best_err_rad_ = 0.0;       // smallest rotation error to the current goal after an action
   int actions_without_progress_ = 0;
+  // The same for translations toward the current translation target (recovery: T_center in y and z;
+  // the translate phase: the goal position), per phase entered.
+  int8_t trans_progress_phase_ = -1;
+  double best_trans_err_m_ = 0.0;
+  int translations_without_progress_ = 0;
   int64_t start_utime_ = -1;
   int64_t request_id_ = 0;
   int64_t request_utime_ = 0;
