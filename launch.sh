@@ -15,8 +15,10 @@ processes on one LCM bus. Default task: the lettered cube, face A to face B, in 
 
 Task
   --object NAME        cube | sphere | truck | duck | bunny            (default cube)
-  --start FACE|Q       start orientation: cube face A-F or w,x,y,z      (default A)
-  --goal FACE|Q        goal orientation: cube face A-F or w,x,y,z       (default B)
+  --start FACE|Q       start orientation: cube face A-F or w,x,y,z      (default A); it rests on a stand:
+                       within 15 deg of a face down (cube) or upright (the others), any yaw
+  --goal FACE|Q        goal orientation: cube face A-F or w,x,y,z       (default B); for the cube a
+                       face down at any yaw (any other is refused, naming the nearest such goal)
   --sequence LIST      a sequence of faces, e.g. F,A,B,C,D,E,F (overrides --goal)
   --translate 0,DY,DZ  then translate by this from where the grasp left the object, m (y and z only;
                        the paper's Fig. 8: --goal B --translate 0,-0.018,0)

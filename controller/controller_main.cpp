@@ -22,6 +22,7 @@
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
 #include "fg/common/config.hpp"
+#include "fg/common/cube_faces.hpp"
 #include "fg/modes/gait_config_io.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/log.hpp"
@@ -200,6 +201,16 @@ int do_main(int argc, char** argv) {
     if (!o.translate.empty()) {
       if (!o.position.empty()) throw std::invalid_argument("--position and --translate exclude each other");
       goals.back().offset = controller::parse_translation(o.translate);
+    }
+    // The start is sim_driver's (or the rig's) to place; a start that cannot rest on the stand is
+    // refused here too, so launch.sh's task check catches it before anything starts.
+    const Eigen::Quaterniond start = controller::parse_orientation_goal(o.start).orientation;
+    if (fg::resting_tilt(start, o.object == "cube") > fg::kMaxStartTiltDeg * M_PI / 180.0) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "tilted %.1f deg on the stand (at most %.0f, any yaw)",
+                    fg::resting_tilt(start, o.object == "cube") * 180.0 / M_PI, fg::kMaxStartTiltDeg);
+      throw std::invalid_argument("start " + o.start + ": the " + o.object + " starts resting on a stand, " +
+                                  (o.object == "cube" ? "a face down: " : "upright: ") + buf);
     }
     mode_cfg = modes::model_q_config_for(o.object);
     if (!o.gait.empty()) mode_cfg.gait = modes::load_gait_overrides(o.gait, mode_cfg.gait);

@@ -56,4 +56,13 @@ int cube_face_down(const Eigen::Quaterniond& q, double* angle_from_down) {
   return best;
 }
 
+double resting_tilt(const Eigen::Quaterniond& q, bool cube) {
+  double a = 0.0;
+  if (cube) {
+    cube_face_down(q, &a);
+    return a;
+  }
+  return std::acos(std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
+
 }  // namespace fg

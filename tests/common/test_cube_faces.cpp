@@ -35,4 +35,24 @@ TEST(CubeFaces, FaceGoalsAreNinetyOrOneEightyDegreesApart) {
   }
 }
 
+
+// A start rests on the stand: the cube a face down, the other objects upright, any yaw.
+TEST(CubeFaces, RestingTiltOfAStart) {
+  constexpr double kDeg = M_PI / 180.0;
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  for (int f = 0; f < 6; ++f) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(AngleAxisd(1.1, Vector3d::UnitZ())) * fg::cube_face_orientation(f);
+    EXPECT_NEAR(fg::resting_tilt(q, true), 0.0, 1e-9) << f;
+  }
+  const Eigen::Quaterniond tilted(AngleAxisd(30 * kDeg, Vector3d(1, 1, 0).normalized()));
+  EXPECT_NEAR(fg::resting_tilt(tilted, true), 30 * kDeg, 1e-9);
+  EXPECT_NEAR(fg::resting_tilt(tilted, false), 30 * kDeg, 1e-9);
+  // On its side: a face down for the cube, 90 deg from upright for the others.
+  const Eigen::Quaterniond side(AngleAxisd(90 * kDeg, Vector3d::UnitX()));
+  EXPECT_NEAR(fg::resting_tilt(side, true), 0.0, 1e-9);
+  EXPECT_NEAR(fg::resting_tilt(side, false), 90 * kDeg, 1e-9);
+  EXPECT_NEAR(fg::resting_tilt(Eigen::Quaterniond(AngleAxisd(2.0, Vector3d::UnitZ())), false), 0.0, 1e-9);
+}
+
 }  // namespace

@@ -21,3 +21,12 @@ if(TARGET controller)
   set_tests_properties(controller.check_task_accepts_a_face_goal PROPERTIES LABELS controller
                        PASS_REGULAR_EXPRESSION "^task ok: object cube, 1 goal")
 endif()
+
+# A start that cannot rest on the stand (30 deg tilted: the cube tumbled off before the grasp) is
+# refused by the task check too.
+if(TARGET controller)
+  add_test(NAME controller.check_task_refuses_a_tilted_start
+           COMMAND controller --check-task --object cube --start 0.96593,0.25882,0,0 --goal B)
+  set_tests_properties(controller.check_task_refuses_a_tilted_start PROPERTIES LABELS controller
+                       PASS_REGULAR_EXPRESSION "bad task: start .* a face down: tilted 30.0 deg")
+endif()

@@ -29,4 +29,12 @@ Eigen::Quaterniond cube_face_orientation(int index);
 // The face pointing most nearly down (hand -z) in orientation q, and its angle from straight down (rad).
 int cube_face_down(const Eigen::Quaterniond& q, double* angle_from_down = nullptr);
 
+// An object starts resting on a stand under the open hand (sim_driver's scenes, and the rig): its tilt
+// there (rad) is, for the cube, the down face's angle from straight down, and for the other objects
+// (stood on the face their meshes rest on) the angle of body -z from hand -z; yaw is free.
+double resting_tilt(const Eigen::Quaterniond& q, bool cube);
+// The largest such tilt a start may have: at 20 deg the cube settled on the stand and the task went
+// on; at 30 deg, about a face edge or a diagonal, it tumbled off before the grasp (lockstep, seed 1).
+inline constexpr double kMaxStartTiltDeg = 15.0;
+
 }  // namespace fg
