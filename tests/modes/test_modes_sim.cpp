@@ -272,6 +272,75 @@ TEST(ModesSim, ARollWithThePalmFarFromZeroTurnsItBackWithOneTwoFirst) {
   EXPECT_FALSE(run(40.0, never, &q0, &q1)) << "the take 40 deg off square no longer drops the cube: retune the test";
 }
 
+// A yaw from a roll's hang skips the settle only if the cube's yaw off square to 1-2 leaves the slip at
+// the palm limit clear of 45 deg. That residual is judged against the palm, not the hand: after a palm
+// stroke of -7 deg the cube is 7 deg off square to the hand but square to 1-2, and a +66 deg yaw goes
+// without a settle (against the hand it settled first; and a cube 7 deg off square to 1-2 but square
+// to the hand passed, and dropped at the slip: scripts/fig9b.sh --seed 10).
+TEST(ModesSim, AYawFromTheHangJudgesTheCubeOffSquareToOneTwo) {
+  RigConfig rc;
+  rc.seed = 1;
+  rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
+  SimRig rig(rc);
+  ModelQExecutor ex(rig.object_model(), GaitConfig{});
+  std::vector<std::string> trace;
+  ex.set_trace([&trace](const std::string& t) { trace.push_back(t); });
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  ASSERT_EQ(rig.act(ex, {Mode::kRotX, 90 * kDeg}).status, Status::kDone);
+  ASSERT_EQ(rig.act(ex, {Mode::kRotZ, -7 * kDeg}).status, Status::kDone);
+  trace.clear();
+  const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+  const StepResult s = rig.act(ex, {Mode::kRotZ, 66 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_FALSE(rig.sim().dropped());
+  bool judged = false;
+  for (const std::string& t : trace) {
+    if (t.find("yaw from the hang") == std::string::npos) continue;
+    judged = true;
+    EXPECT_NE(t.find("no settle"), std::string::npos) << t;
+  }
+  EXPECT_TRUE(judged);
+  EXPECT_NEAR(relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0).z(), 66 * kDeg, 5 * kDeg);
+}
+
+// A roll torque during a yaw stroke swings the cube on 1-2's nearly torsion-free axle, far off square;
+// 3-4 cannot take it so for the regrasp (the take dropped it: scripts/fig9b.sh --seed 19). The yaw then
+// fails before the take with 1-2 still pinching, and the cube stays in the hand (regrasp_max_tilt).
+TEST(ModesSim, AYawDoesNotHandOverACubePushedFarOffSquare) {
+  auto run = [](double max_tilt, bool* dropped) {
+    RigConfig rc;
+    rc.seed = 1;
+    rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
+    SimRig rig(rc);
+    GaitConfig g;
+    g.regrasp_max_tilt = max_tilt;
+    ModelQExecutor ex(rig.object_model(), g);
+    EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
+    bool pushed = false;
+    const StepResult s = rig.act(ex, {Mode::kRotZ, 90 * kDeg}, 40.0, [&](const TickInfo& t) {
+      if (!pushed && t.result.phase == "yaw: palm to the limit") {
+        pushed = true;
+        fg::sim::Perturbation p;
+        p.torque = {0.005, 0.0, 0.0};
+        p.duration = 0.3;
+        EXPECT_TRUE(rig.sim().perturb(p));
+      }
+    });
+    EXPECT_TRUE(pushed);
+    rig.idle(ex, 1.0);
+    *dropped = rig.sim().dropped();
+    return s;
+  };
+  bool dropped = true;
+  const StepResult s = run(GaitConfig{}.regrasp_max_tilt, &dropped);
+  EXPECT_EQ(s.status, Status::kFailed);
+  EXPECT_NE(s.failure.find("3-4 cannot take it for the regrasp"), std::string::npos) << s.failure;
+  EXPECT_FALSE(dropped);
+  // Without the check (a limit nothing exceeds) the take drops it.
+  run(10.0, &dropped);
+  EXPECT_TRUE(dropped) << "the take of the pushed cube no longer drops it: retune the test";
+}
+
 // A swing that lands well off the square it aimed at (forced here by a swing gain that is wrong and not
 // learned) is squared by 3-4 while 1-2 keep pinching: no re-grasp by 1-2 after the swing.
 TEST(ModesSim, RollLandingOffSquareIsSquaredInThePinch) {

@@ -378,6 +378,14 @@ double ModelQExecutor::yaw_residual() const {
   return planar_residual(orientation().toRotationMatrix(), 0, 1, object_.yaw_period);  // about z: x-y plane
 }
 
+double ModelQExecutor::tilt_about_pinch_axle() const {
+  if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
+  // In the palm's frame the pinch axle is x: the roll residual there.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(-palm(), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            orientation().toRotationMatrix();
+  return planar_residual(R, 1, 2, object_.yaw_period);
+}
+
 double ModelQExecutor::roll_residual() const {
   if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
   return planar_residual(orientation().toRotationMatrix(), 1, 2, object_.yaw_period);  // about x: y-z plane
@@ -1136,7 +1144,14 @@ bool ModelQExecutor::yaw_from_hang_ok() const {
   // near the settled height and its yaw residual leaves the slip to square at the palm limit clear of 45 deg.
   const bool stroke_only = std::abs(palm() + action_.magnitude - progress_) <= cfg_.palm_limit;
   const double below = axle_z_ - cfg_.settle_drop - com().z();  // under the settled height
-  const double residual = yaw_residual();
+  // The residual that matters is the object's yaw off square to 1-2 (the palm), not to the hand: a palm
+  // stroke from the hang (a yaw that needed none of this check) turns both together. Taken against the
+  // hand, a cube a roll left 7 deg off square to 1-2 and a 7 deg stroke then squared to the hand passed
+  // as square; the next yaw's slip to square at the palm limit started at 46 deg and dropped it
+  // (scripts/fig9b.sh --seed 10).
+  const double p = object_.yaw_period;
+  double residual = yaw_residual() - palm();
+  if (p > 0.0) residual -= p * std::round(residual / p);
   const bool ok = stroke_only ||
                   (below < cfg_.yaw_hang_depth && residual * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol);
   if (trace_) {
@@ -1226,6 +1241,21 @@ bool ModelQExecutor::plan_next() {
       }
       const double lim = std::copysign(cfg_.palm_limit, rem);
       plan_palm([lim] { return lim; }, "yaw: palm to the limit");
+      if (object_.yaw_period > 0.0) {
+        // 3-4 cannot take a cube tilted far about the pinch axle (wedged out, as in a roll): a roll torque
+        // during the stroke can swing it there on 1-2's nearly torsion-free axle (regrasp_max_tilt).
+        Phase check;
+        check.name = "yaw: tilt before the take";
+        check.tick = [this] {
+          const double t = tilt_about_pinch_axle();
+          if (std::abs(t) > cfg_.regrasp_max_tilt) {
+            fail(fmt("the cube is tilted %.1f deg about the pinch axle (pushed?): 3-4 cannot take it for the regrasp",
+                     t * 180 / M_PI));
+          }
+          return true;
+        };
+        phases_.push_back(std::move(check));
+      }
       plan_yaw_regrasp();
       stage_ = stage_ + 1;
       return true;

@@ -89,6 +89,11 @@ struct GaitConfig {
   // seeds 1001-1010, through the stack) were reached twice and dropped five times; at 0 the same 10
   // goals' nearest square orientations are reached as face goals are.
   double goal_roll_band = 0.0;
+  // A yaw regrasp does not start with the cube tilted about the pinch axle more than this (rad): the
+  // action fails, 1-2 still pinching. No landing leaves it there; a push can. Pushed with 0.004-0.010
+  // N m during the stroke (seeds 1-3), the takes dropped 1 of 3 cubes 20-25 deg off square and 8 of 13
+  // at 25-45 deg (scripts/fig9b.sh seeds 17 and 19: 39-42 deg, dropped; seed 20: 21.9 deg, went on).
+  double regrasp_max_tilt = 0.44;
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
@@ -356,6 +361,7 @@ class ModelQExecutor : public ModeExecutor {
   bool resting() const;                        // at rest on the frames since the phase began
   double yaw_residual() const;                 // object yaw modulo its period, rad
   double roll_residual() const;                // object tilt about x modulo its period, rad
+  double tilt_about_pinch_axle() const;       // the roll residual about 1-2's axle (palm-turned x), rad
   // A yaw job may start from the hang a roll leaves, without a settle (yaw_from_hanging).
   bool yaw_from_hang_ok() const;
   void checkpoint();                           // accumulate measured progress since the last call
