@@ -379,10 +379,13 @@ double ModelQExecutor::yaw_residual() const {
 }
 
 double ModelQExecutor::tilt_about_pinch_axle() const {
-  if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
+  return have_pose() ? tilt_about_pinch_axle(orientation()) : 0.0;
+}
+
+double ModelQExecutor::tilt_about_pinch_axle(const Eigen::Quaterniond& q) const {
+  if (object_.yaw_period <= 0.0) return 0.0;
   // In the palm's frame the pinch axle is x: the roll residual there.
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(-palm(), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                            orientation().toRotationMatrix();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(-palm(), Eigen::Vector3d::UnitZ()).toRotationMatrix() * q.toRotationMatrix();
   return planar_residual(R, 1, 2, object_.yaw_period);
 }
 
@@ -1244,10 +1247,17 @@ bool ModelQExecutor::plan_next() {
       if (object_.yaw_period > 0.0) {
         // 3-4 cannot take a cube tilted far about the pinch axle (wedged out, as in a roll): a roll torque
         // during the stroke can swing it there on 1-2's nearly torsion-free axle (regrasp_max_tilt).
+        // Judged on the newest frame and the window's mean, once the cube is not swinging (the mean lags
+        // a swing: 1.5 times seed 2 passed at the stroke's end on the mean and was taken at 52 deg).
         Phase check;
         check.name = "yaw: tilt before the take";
+        check.max_s = 1.5;
         check.tick = [this] {
-          const double t = tilt_about_pinch_axle();
+          const double mean = tilt_about_pinch_axle();
+          const double newest = have_pose() ? tilt_about_pinch_axle(history_.latest().orientation) : mean;
+          const bool swinging = std::abs(newest - mean) > cfg_.regrasp_swing_tol;
+          if (swinging && 1e-6 * static_cast<double>(now_ - phase_start_) < 1.0) return false;
+          const double t = std::abs(newest) > std::abs(mean) ? newest : mean;
           if (std::abs(t) > cfg_.regrasp_max_tilt) {
             fail(fmt("the cube is tilted %.1f deg about the pinch axle (pushed?): 3-4 cannot take it for the regrasp",
                      t * 180 / M_PI));

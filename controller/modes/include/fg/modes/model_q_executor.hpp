@@ -94,6 +94,7 @@ struct GaitConfig {
   // N m during the stroke (seeds 1-3), the takes dropped 1 of 3 cubes 20-25 deg off square and 8 of 13
   // at 25-45 deg (scripts/fig9b.sh seeds 17 and 19: 39-42 deg, dropped; seed 20: 21.9 deg, went on).
   double regrasp_max_tilt = 0.44;
+  double regrasp_swing_tol = 0.09;       // rad: newest frame this far from the window's mean = swinging
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
@@ -362,6 +363,7 @@ class ModelQExecutor : public ModeExecutor {
   double yaw_residual() const;                 // object yaw modulo its period, rad
   double roll_residual() const;                // object tilt about x modulo its period, rad
   double tilt_about_pinch_axle() const;       // the roll residual about 1-2's axle (palm-turned x), rad
+  double tilt_about_pinch_axle(const Eigen::Quaterniond& q) const;  // the same for one orientation
   // A yaw job may start from the hang a roll leaves, without a settle (yaw_from_hanging).
   bool yaw_from_hang_ok() const;
   void checkpoint();                           // accumulate measured progress since the last call
