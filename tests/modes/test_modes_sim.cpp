@@ -42,6 +42,16 @@ void grasp(Trial& r) {
   ASSERT_FALSE(r.rig->sim().dropped());
 }
 
+// A rig at the stack's pose latency (the tracker publishes 35 ms after capture: 3 frames), as
+// mode_characterize measures.
+RigConfig at_stack_latency(uint64_t seed, const std::string& object = "cube") {
+  RigConfig rc;
+  rc.object = object;
+  rc.seed = seed;
+  rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
+  return rc;
+}
+
 TEST(Characterize, ParsesASequenceAndNamesABadItem) {
   std::vector<std::pair<Mode, double>> seq;
   std::string why;
@@ -245,10 +255,7 @@ TEST(ModesSim, ATiltThreeFourCannotSquareIsLeftToOneTwo) {
 TEST(ModesSim, ARollWithThePalmFarFromZeroTurnsItBackWithOneTwoFirst) {
   // At the stack's pose latency (3 frames), like the characterization that found it.
   auto run = [](double yaw, const GaitConfig& g, Eigen::Quaterniond* q0, Eigen::Quaterniond* q1) {
-    RigConfig rc;
-    rc.seed = 1;
-    rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
-    SimRig rig(rc);
+    SimRig rig(at_stack_latency(1));
     ModelQExecutor ex(rig.object_model(), g);
     EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
     EXPECT_EQ(rig.act(ex, {Mode::kRotZ, yaw * kDeg}).status, Status::kDone);
@@ -278,10 +285,7 @@ TEST(ModesSim, ARollWithThePalmFarFromZeroTurnsItBackWithOneTwoFirst) {
 // without a settle (against the hand it settled first; and a cube 7 deg off square to 1-2 but square
 // to the hand passed, and dropped at the slip: scripts/fig9b.sh --seed 10).
 TEST(ModesSim, AYawFromTheHangJudgesTheCubeOffSquareToOneTwo) {
-  RigConfig rc;
-  rc.seed = 1;
-  rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
-  SimRig rig(rc);
+  SimRig rig(at_stack_latency(1));
   ModelQExecutor ex(rig.object_model(), GaitConfig{});
   std::vector<std::string> trace;
   ex.set_trace([&trace](const std::string& t) { trace.push_back(t); });
@@ -308,10 +312,7 @@ TEST(ModesSim, AYawFromTheHangJudgesTheCubeOffSquareToOneTwo) {
 // fails before the take with 1-2 still pinching, and the cube stays in the hand (regrasp_max_tilt).
 TEST(ModesSim, AYawDoesNotHandOverACubePushedFarOffSquare) {
   auto run = [](double max_tilt, bool* dropped) {
-    RigConfig rc;
-    rc.seed = 1;
-    rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
-    SimRig rig(rc);
+    SimRig rig(at_stack_latency(1));
     GaitConfig g;
     g.regrasp_max_tilt = max_tilt;
     ModelQExecutor ex(rig.object_model(), g);
@@ -380,10 +381,7 @@ TEST(ModesSim, RollLandingOffSquareIsSquaredInThePinch) {
 // full re-pinch then carries it on by 25-30 deg; learning from the stall once dropped the gain to 0.79
 // and the next swings the other way overshot by 15 deg. Checked against truth, at the stack's latency.
 TEST(ModesSim, TheSwingGainIsLearnedFromTheLanding) {
-  RigConfig rc;
-  rc.seed = 16;
-  rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
-  SimRig rig(rc);
+  SimRig rig(at_stack_latency(16));
   ModelQExecutor ex(rig.object_model(), GaitConfig{});
   Eigen::Quaterniond q_start = Eigen::Quaterniond::Identity();
   double learned = 0.0;
@@ -480,11 +478,7 @@ TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {
 // grasped and held, then a palm-stroke yaw. (Placing it by a controlled slip before the pinch ran away at
 // this latency and dropped it before the first action.)
 TEST(ModesSim, TruckIsGraspedAtTheTrackersLatencyYawsAndRefusesWhatDropsIt) {
-  RigConfig rc;
-  rc.object = "truck";
-  rc.seed = 2;
-  rc.noise.min_latency_frames = rc.noise.max_latency_frames = 3;
-  SimRig rig(rc);
+  SimRig rig(at_stack_latency(2, "truck"));
   ModelQExecutor ex(rig.object_model(), gait_for("truck"));
   const StepResult g = rig.grasp(ex);
   ASSERT_EQ(g.status, Status::kDone) << g.failure;
