@@ -91,23 +91,29 @@ if [ "$driver" = hw ] && [ "$clock" = sim ]; then
 fi
 
 if [ "$do_build" -eq 1 ]; then "$root/scripts/build.sh"; fi
-# The controller checks the task first (goals, gait, whether the object can be held at the goal), so a
-# task it would refuse is refused here, before anything starts.
+"$root/scripts/net_setup.sh" || true
+
+[ -n "$out" ] || out="$root/runs/$(date -u +%Y%m%d-%H%M%S)-$object"
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"
+# The controller checks the task first (goals, gait, whether the object can be held at the goal and can
+# rest at the start), so a task it would refuse is refused here, before anything starts. The refusal is
+# still a result: summary.json says why.
 task_args=(--goal "$goal")
 [ -n "$sequence" ] && task_args=(--sequence "$sequence")
 [ -n "$translate" ] && task_args+=(--translate "$translate")
 [ -n "$gait" ] && task_args+=(--gait "$gait")
 if [ -x "$bin/controller" ] && ! check=$("$bin/controller" --check-task --object "$object" --start "$start" \
     "${task_args[@]}" 2>&1); then
+  why=$(echo "$check" | sed 's/^[0-9:.]* \[controller\] ERROR: bad task: //' | tr '\n' ' ' | sed 's/ *$//')
   echo "launch.sh: the controller refuses this task:" >&2
-  echo "$check" | sed 's/^[0-9:.]* \[controller\] ERROR: bad task: /  /' >&2
+  echo "  $why" >&2
+  esc() { printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g'; }
+  printf '{\n  "success": false,\n  "reason": "task refused: %s",\n  "object": "%s",\n  "start": "%s",\n  "goal": "%s",\n  "seed": %s,\n  "n_actions": 0,\n  "drops": 0\n}\n' \
+    "$(esc "$why")" "$(esc "$object")" "$(esc "$start")" "$(esc "${sequence:-$goal}")" "$seed" >"$out/summary.json"
+  echo "[launch] summary ($out/summary.json) written" | sed "s|$root/||g"
   exit 2
 fi
-"$root/scripts/net_setup.sh" || true
-
-[ -n "$out" ] || out="$root/runs/$(date -u +%Y%m%d-%H%M%S)-$object"
-mkdir -p "$out"
-out="$(cd "$out" && pwd)"
 [ -n "$lcm_url" ] || lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"
 export LCM_DEFAULT_URL="$lcm_url"
 echo "[launch] object=$object start=$start goal=${sequence:-$goal} clock=$clock driver=$driver seed=$seed"

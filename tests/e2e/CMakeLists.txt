@@ -9,6 +9,9 @@ if(TARGET sim_driver AND TARGET tracker_sim AND TARGET planner AND TARGET contro
   add_test(NAME e2e.a_stalled_machine_is_held_through
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stall_stack.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.a_stalled_machine_is_held_through PROPERTIES LABELS e2e TIMEOUT 150 RUN_SERIAL TRUE)
+  add_test(NAME e2e.launch_refuses_a_task_before_anything_starts
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/refused_task.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.launch_refuses_a_task_before_anything_starts PROPERTIES LABELS e2e TIMEOUT 60)
 else()
   message(STATUS "e2e: not every process is built yet; the end-to-end test is skipped")
 endif()
