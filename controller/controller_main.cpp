@@ -204,14 +204,8 @@ int do_main(int argc, char** argv) {
     }
     // The start is sim_driver's (or the rig's) to place; a start that cannot rest on the stand is
     // refused here too, so launch.sh's task check catches it before anything starts.
-    const Eigen::Quaterniond start = controller::parse_orientation_goal(o.start).orientation;
-    if (fg::resting_tilt(start, o.object == "cube") > fg::kMaxStartTiltDeg * M_PI / 180.0) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "tilted %.1f deg on the stand (at most %.0f, any yaw)",
-                    fg::resting_tilt(start, o.object == "cube") * 180.0 / M_PI, fg::kMaxStartTiltDeg);
-      throw std::invalid_argument("start " + o.start + ": the " + o.object + " starts resting on a stand, " +
-                                  (o.object == "cube" ? "a face down: " : "upright: ") + buf);
-    }
+    const std::string why = fg::start_tilt_problem(controller::parse_orientation_goal(o.start).orientation, o.object);
+    if (!why.empty()) throw std::invalid_argument("start " + o.start + ": " + why);
     mode_cfg = modes::model_q_config_for(o.object);
     if (!o.gait.empty()) mode_cfg.gait = modes::load_gait_overrides(o.gait, mode_cfg.gait);
     ctl = std::make_unique<controller::ObjectControl>(cfg, goals, modes::make_model_q_executor(mode_cfg));

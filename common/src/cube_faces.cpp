@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace fg {
@@ -63,6 +64,16 @@ double resting_tilt(const Eigen::Quaterniond& q, bool cube) {
     return a;
   }
   return std::acos(std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
+
+std::string start_tilt_problem(const Eigen::Quaterniond& q, const std::string& object) {
+  const bool cube = object == "cube";
+  const double tilt = resting_tilt(q, cube);
+  if (tilt <= kMaxStartTiltDeg * M_PI / 180.0) return "";
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "the %s starts resting on a stand, %s: tilted %.1f deg on the stand (at most %.0f, any yaw)",
+                object.c_str(), cube ? "a face down" : "upright", tilt * 180.0 / M_PI, kMaxStartTiltDeg);
+  return buf;
 }
 
 }  // namespace fg

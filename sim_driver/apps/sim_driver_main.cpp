@@ -157,15 +157,11 @@ int do_main(int argc, char** argv) {
       const auto st = sim->object_state();
       pose.position = st.pose.position;
       pose.orientation = cfg.start.empty() ? st.pose.orientation : parse_start(cfg.start);
-      const double tilt = fg::resting_tilt(
-          Eigen::Quaterniond(pose.orientation[0], pose.orientation[1], pose.orientation[2], pose.orientation[3]),
-          cfg.object == "cube");
-      if (!cfg.start.empty() && tilt > fg::kMaxStartTiltDeg * M_PI / 180.0) {
-        char buf[256];
-        std::snprintf(buf, sizeof buf, "tilted %.1f deg on the stand (at most %.0f, any yaw)", tilt * 180.0 / M_PI,
-                      fg::kMaxStartTiltDeg);
-        throw std::invalid_argument("--start '" + cfg.start + "': the " + cfg.object + " starts resting on a stand, " +
-                                    (cfg.object == "cube" ? "a face down: " : "upright: ") + buf);
+      if (!cfg.start.empty()) {
+        const std::string why = fg::start_tilt_problem(
+            Eigen::Quaterniond(pose.orientation[0], pose.orientation[1], pose.orientation[2], pose.orientation[3]),
+            cfg.object);
+        if (!why.empty()) throw std::invalid_argument("--start '" + cfg.start + "': " + why);
       }
       if (cfg.seed != 0) {
         std::mt19937_64 rng(static_cast<uint64_t>(cfg.seed));

@@ -53,6 +53,11 @@ TEST(CubeFaces, RestingTiltOfAStart) {
   EXPECT_NEAR(fg::resting_tilt(side, true), 0.0, 1e-9);
   EXPECT_NEAR(fg::resting_tilt(side, false), 90 * kDeg, 1e-9);
   EXPECT_NEAR(fg::resting_tilt(Eigen::Quaterniond(AngleAxisd(2.0, Vector3d::UnitZ())), false), 0.0, 1e-9);
+  // What the driver and the task check say: nothing within the limit, the tilt beyond it.
+  EXPECT_EQ(fg::start_tilt_problem(side, "cube"), "");
+  EXPECT_EQ(fg::start_tilt_problem(tilted, "cube"),
+            "the cube starts resting on a stand, a face down: tilted 30.0 deg on the stand (at most 15, any yaw)");
+  EXPECT_NE(fg::start_tilt_problem(side, "truck").find("upright: tilted 90.0 deg"), std::string::npos);
 }
 
 }  // namespace

@@ -36,5 +36,7 @@ double resting_tilt(const Eigen::Quaterniond& q, bool cube);
 // The largest such tilt a start may have: at 20 deg the cube settled on the stand and the task went
 // on; at 30 deg, about a face edge or a diagonal, it tumbled off before the grasp (lockstep, seed 1).
 inline constexpr double kMaxStartTiltDeg = 15.0;
+// Why object `object` cannot start at q on the stand (its tilt beyond kMaxStartTiltDeg), or "" if it can.
+std::string start_tilt_problem(const Eigen::Quaterniond& q, const std::string& object);
 
 }  // namespace fg
