@@ -104,6 +104,26 @@ double ObjectControl::distance(const Eigen::Quaterniond& a, const Eigen::Quatern
   return cfg_.paper_distance ? controller::paper_distance(a, b) : a.angularDistance(b);
 }
 
+Eigen::Vector3d ObjectControl::off_centre(const Eigen::Vector3d& t) const {
+  Eigen::Vector3d off = t - center_;
+  off.x() = 0.0;
+  return off;
+}
+
+void ObjectControl::ProgressWatch::reset() {
+  best = std::numeric_limits<double>::infinity();
+  without = 0;
+}
+
+bool ObjectControl::ProgressWatch::stalled(double err, double step, int limit) {
+  if (err < best - step) {
+    best = err;
+    without = 0;
+    return false;
+  }
+  return limit > 0 && ++without >= limit;
+}
+
 double& ObjectControl::sigma_for(modes::Mode m) { return m == modes::Mode::kRotX ? sigma_rx_ : sigma_rz_; }
 
 int64_t ObjectControl::exec_time(int64_t t) const {
@@ -271,8 +291,7 @@ void ObjectControl::end_hold(int64_t now, TickOutput* out) {
 void ObjectControl::begin_goal(TickOutput* out) {
   phase_ = CS::PHASE_ORIENT;
   step_ = Step::kNeedPlan;
-  best_err_rad_ = std::numeric_limits<double>::infinity();
-  actions_without_progress_ = 0;
+  rotation_progress_.reset();
   trans_progress_phase_ = -1;
   out->events.push_back("goal " + std::to_string(goal_index_ + 1) + "/" + std::to_string(goals_.size()) + ": " +
                         goals_[goal_index_].label);
@@ -397,44 +416,31 @@ void ObjectControl::on_action_done(const Estimate& before, const Estimate& after
     out->events.push_back(fmt("  measured %.1f deg for %.1f deg; sigma_R now %.1f deg", delta / kDeg, commanded / kDeg,
                               s / kDeg));
     const double err = distance(goals_[goal_index_].orientation, after.r);
-    if (err < best_err_rad_ - cfg_.progress_deg * kDeg) {
-      best_err_rad_ = err;
-      actions_without_progress_ = 0;
-    } else if (cfg_.no_progress_actions > 0 && ++actions_without_progress_ >= cfg_.no_progress_actions) {
+    if (rotation_progress_.stalled(err, cfg_.progress_deg * kDeg, cfg_.no_progress_actions)) {
       active_mode_ = PT::MODE_NONE;
       stop(CS::STOP_NO_PROGRESS,
            fmt("no progress toward the goal in %.0f rotations (best %.1f deg, now %.1f deg): outside what the "
                "hand's modes reach?",
-               static_cast<double>(actions_without_progress_), best_err_rad_ / kDeg, err / kDeg),
+               static_cast<double>(rotation_progress_.without), rotation_progress_.best / kDeg, err / kDeg),
            out);
       return;
     }
   } else {
     out->events.push_back(fmt("  moved %.1f mm", (after.t - before.t).norm() * 1e3));
     // Distance to what this translation was for (the target the phase plans toward).
-    double err;
     const Goal& goal = goals_[goal_index_];
-    if (phase_ == CS::PHASE_TRANSLATE && goal.position) {
-      err = (*goal.position - after.t).norm();
-    } else {
-      Eigen::Vector3d off = after.t - center_;
-      off.x() = 0.0;
-      err = off.norm();
-    }
+    const double err = phase_ == CS::PHASE_TRANSLATE && goal.position ? (*goal.position - after.t).norm()
+                                                                       : off_centre(after.t).norm();
     if (trans_progress_phase_ != phase_) {
       trans_progress_phase_ = phase_;
-      best_trans_err_m_ = std::numeric_limits<double>::infinity();
-      translations_without_progress_ = 0;
+      translation_progress_.reset();
     }
-    if (err < best_trans_err_m_ - cfg_.progress_mm * 1e-3) {
-      best_trans_err_m_ = err;
-      translations_without_progress_ = 0;
-    } else if (cfg_.no_progress_actions > 0 && ++translations_without_progress_ >= cfg_.no_progress_actions) {
+    if (translation_progress_.stalled(err, cfg_.progress_mm * 1e-3, cfg_.no_progress_actions)) {
       active_mode_ = PT::MODE_NONE;
       stop(CS::STOP_NO_PROGRESS,
            fmt("no progress in %.0f translations (best %.1f mm from the target, now %.1f mm): the object does not "
                "move that way any more",
-               static_cast<double>(translations_without_progress_), best_trans_err_m_ * 1e3, err * 1e3),
+               static_cast<double>(translation_progress_.without), translation_progress_.best * 1e3, err * 1e3),
            out);
       return;
     }
@@ -479,8 +485,7 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
   // kNeedPlan: decide what the next action is for, then ask for a plan.
   const double err_r = distance(goal.orientation, est.r);
   // Recovery looks at y and z only: the Model Q cannot translate along x (paper, Sec. VI).
-  Eigen::Vector3d off = est.t - center_;
-  off.x() = 0.0;
+  const Eigen::Vector3d off = off_centre(est.t);
   if (phase_ == CS::PHASE_RECOVER) {
     // Leave recovery a little inside tau_T (hysteresis), so the next rotation does not re-enter at once.
     if (off.norm() * 1e3 <= 0.6 * cfg_.recovery_tau_mm) {

@@ -165,6 +165,8 @@ class ObjectControl {
   void on_action_done(const Estimate& before, const Estimate& after, TickOutput* out);
   double& sigma_for(modes::Mode m);
   double distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) const;
+  // Where t is from T_center in y and z (x is not controlled: the Model Q cannot translate along it).
+  Eigen::Vector3d off_centre(const Eigen::Vector3d& t) const;
   modes::PoseEstimate to_pose(const fglcm::object_pose_t& p) const;
   modes::MotorStatus to_motors(const fglcm::hand_status_t& s) const;
   void fill_status(const TickInput& in, TickOutput* out);
@@ -179,13 +181,19 @@ class ObjectControl {
   Step step_ = Step::kNeedPlan;
   size_t goal_index_ = 0;
   int goals_reached_ = 0;
-  double best_err_rad_ = 0.0;       // smallest rotation error to the current goal after an action
-  int actions_without_progress_ = 0;
-  // The same for translations toward the current translation target (recovery: T_center in y and z;
-  // the translate phase: the goal position), per phase entered.
+  // Actions in a row that left an error no lower than its best so far by `step`.
+  struct ProgressWatch {
+    double best = 0.0;
+    int without = 0;
+    void reset();
+    // Counts one action that left `err`; true once `limit` (> 0) of them in a row made no progress.
+    bool stalled(double err, double step, int limit);
+  };
+  ProgressWatch rotation_progress_;     // rotation error to the current goal
+  // Translation error to the current target (recovery: T_center in y and z; the translate phase: the
+  // goal position), counted afresh in each phase entered.
+  ProgressWatch translation_progress_;
   int8_t trans_progress_phase_ = -1;
-  double best_trans_err_m_ = 0.0;
-  int translations_without_progress_ = 0;
   int64_t start_utime_ = -1;
   int64_t request_id_ = 0;
   int64_t request_utime_ = 0;
