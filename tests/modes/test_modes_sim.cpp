@@ -3,6 +3,7 @@
 // steps with and without a regrasp, roll steps, y and z translation, and bad inputs mid-run. Every check
 // is on simulator truth.
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -75,6 +76,63 @@ TEST(Characterize, ParsesASequenceAndNamesABadItem) {
   EXPECT_NE(why.find("'pitch:5'"), std::string::npos) << why;
 }
 
+
+// A synthetic acceptance result that meets every criterion, then each criterion broken on its own.
+TEST(Characterize, JudgesEachAcceptanceCriterionOnItsOwn) {
+  auto step = [](const std::string& suite, Mode m, double asked, double got, int64_t regrasps = 0) {
+    StepRecord s;
+    s.suite = suite;
+    s.mode = m;
+    s.requested = asked;
+    s.achieved = got;
+    s.ok = true;
+    s.regrasps = regrasps;
+    return s;
+  };
+  CharacterizeResult good;
+  good.yaw_pos = good.yaw_neg = good.roll_pos = good.roll_neg = 400 * kDeg;
+  good.y_pos = good.y_neg = good.z_pos = good.z_neg = 0.006;
+  good.mixed_final_error = 2 * kDeg;
+  good.yaw_s_per_90 = 4.6;
+  good.roll_s_per_90 = 5.5;
+  good.randomised_runs = 20;
+  good.rho_est = 0.16;
+  good.fig7.push_back(Fig7Record{});
+  for (int i = 0; i < 5; ++i) good.steps.push_back(step("steps", Mode::kRotZ, 90 * kDeg, 90 * kDeg, 1));
+  good.steps.push_back(step("steps", Mode::kRotZ, 5 * kDeg, 6 * kDeg));
+  good.steps.push_back(step("randomised", Mode::kRotX, 15 * kDeg, 10 * kDeg));
+  good.steps.push_back(step("randomised", Mode::kRotX, -15 * kDeg, -12 * kDeg));
+  good.steps.push_back(step("steps", Mode::kRotX, 15 * kDeg, 14 * kDeg));
+
+  auto lines = judge_acceptance(good);
+  ASSERT_EQ(lines.size(), 10u);
+  for (const auto& a : lines) EXPECT_TRUE(a.met) << a.criterion << ": " << a.figure;
+  EXPECT_FALSE(lines.back().of_issue);  // the chained rolls: ours, beside the issue's nine
+  EXPECT_NE(lines[4].figure.find("mean |error| 4.00 deg over 2"), std::string::npos) << lines[4].figure;
+
+  auto broken = [&](int index, const std::function<void(CharacterizeResult&)>& change) {
+    CharacterizeResult r = good;
+    change(r);
+    const auto l = judge_acceptance(r);
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      EXPECT_EQ(l[i].met, static_cast<int>(i) != index) << "breaking " << index << ", line " << i << ": " << l[i].criterion;
+    }
+  };
+  broken(0, [](CharacterizeResult& r) { r.yaw_neg = 359 * kDeg; });
+  broken(0, [](CharacterizeResult& r) { for (auto& s : r.steps) s.regrasps = 0; });
+  broken(0, [](CharacterizeResult& r) { r.steps[0].dropped = true; });
+  broken(1, [](CharacterizeResult& r) { r.roll_pos = 300 * kDeg; });
+  broken(2, [](CharacterizeResult& r) { r.mixed_final_error = 6 * kDeg; });
+  broken(2, [](CharacterizeResult& r) { r.mixed_final_error = -1.0; });  // not completed
+  broken(3, [](CharacterizeResult& r) { r.steps[5].achieved = 8 * kDeg; });
+  broken(4, [](CharacterizeResult& r) { r.steps[6].achieved = 1 * kDeg; });
+  broken(4, [](CharacterizeResult& r) { r.steps[6].ok = r.steps[7].ok = false; });  // no step completed
+  broken(5, [](CharacterizeResult& r) { r.roll_s_per_90 = 6.1; });
+  broken(6, [](CharacterizeResult& r) { r.z_neg = 0.004; });
+  broken(7, [](CharacterizeResult& r) { r.randomised_drops = 1; });
+  broken(8, [](CharacterizeResult& r) { r.fig7.clear(); });
+  broken(9, [](CharacterizeResult& r) { r.steps[8].achieved = 30 * kDeg; });
+}
 TEST(ModesSim, CanonicalGraspSettlesUnderTheAxle) {
   Trial r;
   grasp(r);

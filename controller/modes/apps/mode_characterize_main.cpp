@@ -152,6 +152,21 @@ int do_main(int argc, char** argv) {
     }
   }
   for (const auto& n : r.notes) std::printf("note: %s\n", n.c_str());
+  if (suite == "acceptance") {
+    std::printf("\nacceptance (issue 5's criteria, written for the cube; from simulator truth):\n");
+    int met = 0, of_issue = 0, extra_short = 0;
+    for (const auto& a : fg::modes::judge_acceptance(r)) {
+      std::printf("  %-5s %s%s: %s\n", a.met ? "ok" : "short", a.of_issue ? "" : "(stricter, ours) ",
+                  a.criterion.c_str(), a.figure.c_str());
+      if (a.of_issue) {
+        ++of_issue;
+        met += a.met ? 1 : 0;
+      } else {
+        extra_short += a.met ? 0 : 1;
+      }
+    }
+    std::printf("acceptance: %d of %d criteria met; %d stricter figure(s) short\n", met, of_issue, extra_short);
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

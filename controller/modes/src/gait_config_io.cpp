@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 896, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 888, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -17,7 +17,6 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_swing_current", &g->pair_swing_current, "");
   b.add("pair_release_current", &g->pair_release_current, "");
   b.add("regrasp_pair_current", &g->regrasp_pair_current, "");
-  b.add("pair_slide_current", &g->pair_slide_current, "");
   b.add("square_gain", &g->square_gain, "");
   b.add("square_tol", &g->square_tol, "");
   b.add("landing_band", &g->landing_band, "");

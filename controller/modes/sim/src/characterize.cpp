@@ -599,6 +599,80 @@ std::vector<ModeSummary> summarize(const std::vector<StepRecord>& steps, const s
   return out;
 }
 
+std::vector<AcceptanceLine> judge_acceptance(const CharacterizeResult& r) {
+  std::vector<AcceptanceLine> out;
+  auto line = [&](const std::string& criterion, bool met, const std::string& figure, bool of_issue = true) {
+    out.push_back({criterion, met, of_issue, figure});
+  };
+  auto dropped_in = [&](const std::string& suite, Mode m) {
+    int n = 0;
+    for (const auto& st : r.steps) n += (st.suite == suite && st.mode == m && st.dropped) ? 1 : 0;
+    return n;
+  };
+  const double full = 2.0 * M_PI - 1e-9;
+  {
+    int64_t regrasps = 0;
+    for (const auto& st : r.steps) regrasps += (st.suite == "steps" && st.mode == Mode::kRotZ) ? st.regrasps : 0;
+    const int drops = dropped_in("steps", Mode::kRotZ);
+    line("yaw >= 360 deg each way through >= 4 regrasps, no drop",
+         r.yaw_pos >= full && r.yaw_neg >= full && regrasps >= 4 && drops == 0,
+         fmt("+%.1f / -%.1f deg, %.0f regrasps, %.0f drops", r.yaw_pos / kDeg, r.yaw_neg / kDeg,
+             static_cast<double>(regrasps), drops));
+  }
+  {
+    const int drops = dropped_in("steps", Mode::kRotX);
+    line("roll >= 360 deg each way, no drop", r.roll_pos >= full && r.roll_neg >= full && drops == 0,
+         fmt("+%.1f / -%.1f deg, %.0f drops", r.roll_pos / kDeg, r.roll_neg / kDeg, drops));
+  }
+  line("mixed (yaw +90, roll +90, yaw -90, roll -90) x 3: no drop, final error <= 5 deg",
+       r.mixed_final_error >= 0.0 && r.mixed_final_error <= 5.0 * kDeg,
+       r.mixed_final_error >= 0.0 ? fmt("final error %.1f deg", r.mixed_final_error / kDeg)
+                                  : std::string("not completed"));
+  // Mean |error| of every completed step of one size (either sign) in the given suites.
+  auto small = [&](Mode m, double size, const std::vector<std::string>& suites, int* n) {
+    double sum = 0.0;
+    *n = 0;
+    for (const auto& st : r.steps) {
+      if (!st.ok || st.index < 0 || st.mode != m || std::abs(std::abs(st.requested) - size) > 1e-9) continue;
+      if (std::find(suites.begin(), suites.end(), st.suite) == suites.end()) continue;
+      sum += std::abs(st.achieved - st.requested);
+      ++*n;
+    }
+    return *n > 0 ? sum / *n : 0.0;
+  };
+  {
+    int n = 0;
+    const double e = small(Mode::kRotZ, 5 * kDeg, {"steps", "randomised"}, &n);
+    line("a 5 deg yaw step lands within 2.5 deg on average", n > 0 && e <= 2.5 * kDeg,
+         fmt("mean |error| %.2f deg over %.0f steps", e / kDeg, n));
+  }
+  {
+    int n = 0;
+    const double e = small(Mode::kRotX, 15 * kDeg, {"randomised"}, &n);
+    line("a 15 deg roll step lands within 7.5 deg on average", n > 0 && e <= 7.5 * kDeg,
+         fmt("mean |error| %.2f deg over %.0f single steps (randomised runs: from a square and back)", e / kDeg, n));
+  }
+  line("at most 6 s of simulated time per 90 deg of yaw and of roll",
+       r.yaw_s_per_90 > 0.0 && r.roll_s_per_90 > 0.0 && r.yaw_s_per_90 <= 6.0 && r.roll_s_per_90 <= 6.0,
+       fmt("yaw %.2f s, roll %.2f s", r.yaw_s_per_90, r.roll_s_per_90));
+  line("y and z translation >= 5 mm each way",
+       std::min({r.y_pos, r.y_neg, r.z_pos, r.z_neg}) >= 0.005 - 1e-12,
+       fmt("y +%.1f / -%.1f mm, z +%.1f / -%.1f mm", r.y_pos * 1e3, r.y_neg * 1e3, r.z_pos * 1e3, r.z_neg * 1e3));
+  line("20 randomised runs, no drop", r.randomised_runs >= 20 && r.randomised_drops == 0,
+       fmt("%.0f runs, %.0f with a drop", r.randomised_runs, r.randomised_drops));
+  line("the regrasp characterization (Fig. 7) prints rho", !r.fig7.empty() && r.rho_est > 0.0,
+       r.fig7.empty() ? std::string("not run") : fmt("rho_est=%.2f rad", r.rho_est));
+  {
+    int n = 0;
+    const double e = small(Mode::kRotX, 15 * kDeg, {"steps"}, &n);
+    line("15 deg roll steps chained, 4 each way, land within 7.5 deg on average", n > 0 && e <= 7.5 * kDeg,
+         fmt("mean |error| %.2f deg over %.0f steps (a chain crosses 45 deg off a square, where 3-4 cannot take "
+             "the cube: controller/modes/README.md)", e / kDeg, n),
+         false);
+  }
+  return out;
+}
+
 bool write_steps_csv(const std::string& path, const std::vector<StepRecord>& steps, std::string* why) {
   std::ofstream f(path);
   if (!f) {

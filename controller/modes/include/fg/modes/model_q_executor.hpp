@@ -58,7 +58,6 @@ struct GaitConfig {
   // it settled at 4-5 deg, at 0.35 at 2-3 deg, no drop; at 0.3 it sagged about 1 mm per regrasp and
   // dropped at the 6th-8th (0.25: the 4th).
   double regrasp_pair_current = 0.35;
-  double pair_slide_current = 0.15;  // loose pinch: free in torsion, still carrying the object's weight
   // Squaring a tilted cube in 3-4's grip before 1-2 let go (3-4 differential, 1-2 still pinching).
   double square_gain = 0.4;          // rad of 3-4 half-difference per (rad of tilt error * s)
   double square_tol = 0.07;          // rad

@@ -116,6 +116,18 @@ void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r);
 bool parse_sequence(const std::string& text, std::vector<std::pair<Mode, double>>* out, std::string* why);
 
 std::vector<ModeSummary> summarize(const std::vector<StepRecord>& steps, const std::string& suite);
+
+// One criterion of issue 5's acceptance (written for the cube), judged from an acceptance suite's result.
+struct AcceptanceLine {
+  std::string criterion;  // what is asked, e.g. "yaw >= 360 deg each way through >= 4 regrasps, no drop"
+  bool met = false;
+  bool of_issue = true;   // false: a stricter figure of ours, reported beside the issue's criteria
+  std::string figure;     // what was measured
+};
+// The issue's criteria in its order, then the stricter figures. Small steps: the 5 deg yaw over every
+// such step; the 15 deg roll over the randomised runs' single steps (from a square and back to it);
+// the steps suite's four chained 15 deg rolls each way are the stricter figure.
+std::vector<AcceptanceLine> judge_acceptance(const CharacterizeResult& r);
 const char* mode_name(Mode m);
 
 // Outputs: CSV of steps and of Fig. 7 records; PNG plots (OpenCV drawing). Return false with why.
