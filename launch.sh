@@ -103,19 +103,36 @@ task_args=(--goal "$goal")
 [ -n "$sequence" ] && task_args=(--sequence "$sequence")
 [ -n "$translate" ] && task_args+=(--translate "$translate")
 [ -n "$gait" ] && task_args+=(--gait "$gait")
+# A run refused before anything starts is still a result: summary.json says why.
+write_refusal() {  # reason
+  esc() { printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g'; }
+  printf '{\n  "success": false,\n  "reason": "%s",\n  "object": "%s",\n  "start": "%s",\n  "goal": "%s",\n  "seed": %s,\n  "n_actions": 0,\n  "drops": 0\n}\n' \
+    "$(esc "$1")" "$(esc "$object")" "$(esc "$start")" "$(esc "${sequence:-$goal}")" "$seed" >"$out/summary.json"
+  echo "[launch] summary ($out/summary.json) written" | sed "s|$root/||g"
+}
 if [ -x "$bin/controller" ] && ! check=$("$bin/controller" --check-task --object "$object" --start "$start" \
     "${task_args[@]}" 2>&1); then
   why=$(echo "$check" | sed 's/^[0-9:.]* \[controller\] ERROR: bad task: //' | tr '\n' ' ' | sed 's/ *$//')
   echo "launch.sh: the controller refuses this task:" >&2
   echo "  $why" >&2
-  esc() { printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g'; }
-  printf '{\n  "success": false,\n  "reason": "task refused: %s",\n  "object": "%s",\n  "start": "%s",\n  "goal": "%s",\n  "seed": %s,\n  "n_actions": 0,\n  "drops": 0\n}\n' \
-    "$(esc "$why")" "$(esc "$object")" "$(esc "$start")" "$(esc "${sequence:-$goal}")" "$seed" >"$out/summary.json"
-  echo "[launch] summary ($out/summary.json) written" | sed "s|$root/||g"
+  write_refusal "task refused: $why"
   exit 2
 fi
 [ -n "$lcm_url" ] || lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"
 export LCM_DEFAULT_URL="$lcm_url"
+# Two stacks on one bus hear each other's commands, status and poses, and both runs are spoiled without
+# a word. A stack already live on this bus (any of its high-rate channels heard within half a second;
+# a camera tracker's OBJECT_POSE alone is not one) is refused: give this run a bus of its own.
+if [ -x "$bin/fg_bus_probe" ]; then
+  heard=$("$bin/fg_bus_probe" --lcm-url "$lcm_url" count --seconds 0.5 \
+    --channel 'HAND_COMMAND|HAND_STATUS|SIM_TRUTH|SIM_CLOCK|CONTROLLER_STATUS' 2>/dev/null | sed -n 's/^received=//p')
+  if [ "${heard:-0}" -gt 0 ] 2>/dev/null; then
+    why="another stack is live on the LCM bus $lcm_url ($heard of its messages in 0.5 s); give this run its own bus, e.g. --lcm-url 'udpm://239.255.76.67:$((7668 + RANDOM % 200))?ttl=0', or stop the other"
+    echo "launch.sh: $why" >&2
+    write_refusal "bus busy: $why"
+    exit 2
+  fi
+fi
 echo "[launch] object=$object start=$start goal=${sequence:-$goal} clock=$clock driver=$driver seed=$seed"
 echo "[launch] output: $out"
 echo "[launch] bus: $lcm_url"

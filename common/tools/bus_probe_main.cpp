@@ -1,7 +1,7 @@
 // A small bus probe for scripts and tests: publishes health_t heartbeats, or counts the messages that
 // arrive on a channel.
 //
-//   fg_bus_probe publish --count N [--rate HZ] [--lcm-url URL]
+//   fg_bus_probe publish --count N [--rate HZ] [--channel HEALTH] [--lcm-url URL]
 //   fg_bus_probe count --seconds S [--channel HEALTH] [--lcm-url URL]   (prints "received=N")
 #include <chrono>
 #include <cstdio>
@@ -34,6 +34,8 @@ int do_main(int argc, char** argv) {
   double rate = 100.0;
   pub->add_option("--count", count, "messages to publish")->check(CLI::Range(1, 1000000));
   pub->add_option("--rate", rate, "messages per second, Hz")->check(CLI::Range(1.0, 100000.0));
+  std::string pub_channel(fg::channels::kHealth);
+  pub->add_option("--channel", pub_channel, "channel to publish the heartbeats on (a stand-in for another stack's traffic)");
   auto* cnt = app.add_subcommand("count", "count messages on a channel");
   double seconds = 1.0;
   std::string channel(fg::channels::kHealth);
@@ -54,7 +56,7 @@ int do_main(int argc, char** argv) {
     for (int i = 0; i < count; ++i) {
       h.utime = fg::wall_utime();
       h.messages_received = i;
-      bus.publish(fg::channels::kHealth, h);
+      bus.publish(pub_channel, h);
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
       std::this_thread::sleep_until(next);
     }
