@@ -204,11 +204,28 @@ int do_main(int argc, char** argv) {
     }
     // The start is sim_driver's (or the rig's) to place; a start that cannot rest on the stand is
     // refused here too, so launch.sh's task check catches it before anything starts.
-    const std::string why = fg::start_tilt_problem(controller::parse_orientation_goal(o.start).orientation, o.object);
+    const Eigen::Quaterniond start = controller::parse_orientation_goal(o.start).orientation;
+    const std::string why = fg::start_tilt_problem(start, o.object);
     if (!why.empty()) throw std::invalid_argument("start " + o.start + ": " + why);
     mode_cfg = modes::model_q_config_for(o.object);
     if (!o.gait.empty()) mode_cfg.gait = modes::load_gait_overrides(o.gait, mode_cfg.gait);
     ctl = std::make_unique<controller::ObjectControl>(cfg, goals, modes::make_model_q_executor(mode_cfg));
+    // A goal the object's gait cannot bring it to from this start (a gait without rolls only yaws it)
+    // is refused here rather than by the mode library once the run has begun.
+    if (cfg.refuse_unholdable_goals) {
+      if (const std::string far = ctl->unreachable_goal(start); !far.empty()) {
+        const auto& g = mode_cfg.gait;
+        char limits[200] = "";
+        if (!g.can_roll && g.can_regrasp) {
+          std::snprintf(limits, sizeof limits, "; the %s's gait has no rolls: it only yaws it", o.object.c_str());
+        } else if (!g.can_roll) {
+          std::snprintf(limits, sizeof limits,
+                        "; the %s's gait has no rolls and no yaw regrasps: it only yaws it with the palm, within "
+                        "+-%.0f deg of the start", o.object.c_str(), g.palm_limit * 180.0 / M_PI);
+        }
+        throw std::invalid_argument(far + limits);
+      }
+    }
   } catch (const std::exception& e) {
     FG_LOG_ERROR("bad task: %s", e.what());
     return 2;

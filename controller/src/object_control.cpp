@@ -100,6 +100,22 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
   center_ = Eigen::Vector3d(cfg_.center_x, cfg_.center_y, cfg_.center_z);
 }
 
+std::string ObjectControl::unreachable_goal(const Eigen::Quaterniond& start) const {
+  for (size_t i = 0; i < goals_.size(); ++i) {
+    Eigen::Quaterniond near;
+    const double d = exec_->reach_distance(start, goals_[i].orientation, &near);
+    if (!(d <= cfg_.tau_r_deg * kDeg)) {
+      char buf[512];
+      std::snprintf(buf, sizeof buf,
+                    "goal %zu (%s) is out of reach from the start: the nearest orientation the object's modes "
+                    "bring it to is %.1f deg from it (goal threshold %.1f deg): %.5f,%.5f,%.5f,%.5f",
+                    i + 1, goals_[i].label.c_str(), d / kDeg, cfg_.tau_r_deg, near.w(), near.x(), near.y(), near.z());
+      return buf;
+    }
+  }
+  return "";
+}
+
 double ObjectControl::distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) const {
   return cfg_.paper_distance ? controller::paper_distance(a, b) : a.angularDistance(b);
 }

@@ -17,6 +17,10 @@ if(TARGET controller)
            COMMAND controller --check-task --object cube --goal 0.17787,-0.86591,-0.20817,0.41860)
   set_tests_properties(controller.check_task_refuses_an_unholdable_goal PROPERTIES LABELS controller
                        PASS_REGULAR_EXPRESSION "bad task: goal 1 .* cannot be held: .* 51.0 deg from it")
+  add_test(NAME controller.check_task_refuses_a_goal_out_of_the_gaits_reach
+           COMMAND controller --check-task --object truck --goal B)
+  set_tests_properties(controller.check_task_refuses_a_goal_out_of_the_gaits_reach PROPERTIES LABELS controller
+                       PASS_REGULAR_EXPRESSION "bad task: goal 1 \\(B\\) is out of reach .* 90.0 deg from it.* no rolls and no yaw regrasps")
   add_test(NAME controller.check_task_accepts_a_face_goal COMMAND controller --check-task --object cube --goal C)
   set_tests_properties(controller.check_task_accepts_a_face_goal PROPERTIES LABELS controller
                        PASS_REGULAR_EXPRESSION "^task ok: object cube, 1 goal")

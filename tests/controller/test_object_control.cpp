@@ -479,6 +479,45 @@ TEST(ObjectControl, RefusesAGoalTheCubeCannotBeHeldIn) {
                                             modes::make_model_q_executor(modes::model_q_config_for("sphere"))));
 }
 
+// The truck's gait has no rolls and no yaw regrasps: from its start it reaches only yaws within the
+// palm's range; the cube's reaches every held orientation; with regrasps (a gait override), any yaw.
+TEST(ObjectControl, NamesAGoalOutOfTheGaitsReach) {
+  using Eigen::AngleAxisd;
+  using Eigen::Quaterniond;
+  auto rz = [](double a) { return Quaterniond(AngleAxisd(a, Eigen::Vector3d::UnitZ())); };
+  auto rx = [](double a) { return Quaterniond(AngleAxisd(a, Eigen::Vector3d::UnitX())); };
+  auto goal = [](const Quaterniond& q) {
+    controller::Goal g;
+    g.orientation = q;
+    g.label = "g";
+    return g;
+  };
+  auto control = [&](const std::string& object, const std::vector<Quaterniond>& goals, bool regrasp = false) {
+    modes::ModelQModesConfig mc = modes::model_q_config_for(object);
+    if (regrasp) mc.gait.can_regrasp = true;
+    std::vector<controller::Goal> gs;
+    for (const auto& q : goals) gs.push_back(goal(q));
+    return controller::ObjectControl({}, gs, modes::make_model_q_executor(mc));
+  };
+  const Quaterniond start = rz(0.2);
+  const double limit = modes::model_q_config_for("truck").gait.palm_limit;
+  EXPECT_EQ(control("truck", {rz(0.2 + 0.5)}).unreachable_goal(start), "");
+  EXPECT_EQ(control("truck", {rz(0.2 - limit + 0.01)}).unreachable_goal(start), "");
+  // 90 deg of yaw: the palm's 53 deg, 37 deg short.
+  const std::string far = control("truck", {rz(0.2 + M_PI / 2)}).unreachable_goal(start);
+  char want[64];
+  std::snprintf(want, sizeof want, "%.1f deg from it", (M_PI / 2 - limit) / kDeg);
+  EXPECT_NE(far.find("goal 1 (g) is out of reach"), std::string::npos) << far;
+  EXPECT_NE(far.find(want), std::string::npos) << far;
+  // A roll: as far as it is asked, whatever the yaw.
+  const std::string rolled = control("truck", {rz(0.4) * rx(0.5) * start}).unreachable_goal(start);
+  EXPECT_NE(rolled.find("28.6 deg from it"), std::string::npos) << rolled;
+  // The second goal of a sequence is judged from the start too (the palm's range is absolute).
+  EXPECT_NE(control("truck", {rz(0.5), rz(1.6)}).unreachable_goal(start).find("goal 2"), std::string::npos);
+  EXPECT_EQ(control("truck", {rz(0.2 + M_PI / 2)}, true).unreachable_goal(start), "");
+  EXPECT_EQ(control("cube", {rx(M_PI / 2) * rz(M_PI / 2)}).unreachable_goal(Quaterniond::Identity()), "");
+}
+
 TEST(ObjectControl, RejectsABadConfiguration) {
   World w;
   controller::ControlConfig cfg;

@@ -373,6 +373,20 @@ double ModelQExecutor::hold_distance(const Eigen::Quaterniond& orientation, Eige
   return cube_hold_distance(orientation, cfg_.goal_roll_band, nearest);
 }
 
+double ModelQExecutor::reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
+                                      Eigen::Quaterniond* nearest) const {
+  if (cfg_.can_roll) return hold_distance(goal, nearest);
+  // goal = Rz(theta) * swing * start, the swing about an axis in the x-y plane: the nearest reachable
+  // orientation is the start turned by theta (clamped to the palm's range without regrasps), and its
+  // distance from the goal that swing's angle (or more, when clamped).
+  const Eigen::Quaterniond d = (goal * start.inverse()).normalized();
+  double theta = std::remainder(2.0 * std::atan2(d.z(), d.w()), 2.0 * M_PI);
+  if (!cfg_.can_regrasp) theta = std::clamp(theta, -cfg_.palm_limit, cfg_.palm_limit);
+  const Eigen::Quaterniond reach = (Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ())) * start).normalized();
+  if (nearest) *nearest = reach;
+  return reach.angularDistance(goal);
+}
+
 double ModelQExecutor::yaw_residual() const {
   if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
   return planar_residual(orientation().toRotationMatrix(), 0, 1, object_.yaw_period);  // about z: x-y plane

@@ -123,6 +123,12 @@ class ObjectControl {
 
   TickOutput tick(const TickInput& in);
 
+  // "" if every goal is within tau_r of an orientation the modes reach from start (hand frame;
+  // ModeExecutor::reach_distance), else why not, naming the goal and the nearest reachable orientation.
+  // The task check runs it with the start it is given: a gait without rolls turns the object only about
+  // hand z (the truck's, duck's and bunny's, within the palm's range).
+  std::string unreachable_goal(const Eigen::Quaterniond& start) const;
+
   int8_t phase() const { return phase_; }
   int8_t stop_reason() const { return stop_reason_; }
   const std::string& stop_text() const { return stop_text_; }

@@ -80,6 +80,14 @@ class ModeExecutor {
     if (nearest) *nearest = orientation;
     return 0.0;
   }
+  // How far (rad) a goal is from the nearest orientation the modes can bring the object to from start
+  // (both hand frame), and that orientation: hold_distance where the modes reach every held orientation;
+  // more where the object's gait lacks a mode (a gait without rolls only turns it about hand z).
+  virtual double reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
+                                Eigen::Quaterniond* nearest = nullptr) const {
+    (void)start;
+    return hold_distance(goal, nearest);
+  }
 };
 
 }  // namespace fg::modes

@@ -282,6 +282,10 @@ class ModelQExecutor : public ModeExecutor {
   int64_t regrasps() const override { return regrasps_; }
   // For a cube (yaw_period > 0): cube_hold_distance with goal_roll_band; else 0.
   double hold_distance(const Eigen::Quaterniond& orientation, Eigen::Quaterniond* nearest = nullptr) const override;
+  // With can_roll: hold_distance. Without: the start turned about hand z, by palm strokes within
+  // +-palm_limit, or by any yaw with can_regrasp.
+  double reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
+                        Eigen::Quaterniond* nearest = nullptr) const override;
 
   // Extensions beyond the lead's interface (used by tools and tests).
   bool busy() const { return busy_; }
