@@ -342,6 +342,33 @@ TEST(ModesSim, ARollWithThePalmFarFromZeroTurnsItBackWithOneTwoFirst) {
 // stroke of -7 deg the cube is 7 deg off square to the hand but square to 1-2, and a +66 deg yaw goes
 // without a settle (against the hand it settled first; and a cube 7 deg off square to 1-2 but square
 // to the hand passed, and dropped at the slip: scripts/fig9b.sh --seed 10).
+// A roll that lands off square (here 22 deg: the landing band keeps such landings) leaves the cube
+// hanging tilted about the pinch axle; a yaw from that hang would hand it to 3-4 at the palm limit, where
+// they cannot square it, and they dropped it. The yaw settles first (squaring it) instead.
+TEST(ModesSim, AYawAfterARollLeftOffSquareSettlesFirst) {
+  auto run = [](double max_tilt) {
+    CharacterizeOptions o;
+    o.object = "cube";
+    o.seed = 6;
+    o.min_latency_frames = o.max_latency_frames = 3;
+    GaitConfig g;
+    g.yaw_hang_max_tilt = max_tilt;
+    o.gait = g;
+    o.sequence = {{Mode::kRotX, 25 * kDeg}, {Mode::kRotZ, -90 * kDeg}};
+    CharacterizeResult r;
+    run_sequence_suite(o, &r);
+    return r;
+  };
+  const CharacterizeResult r = run(GaitConfig{}.yaw_hang_max_tilt);
+  ASSERT_EQ(r.steps.size(), 2u);
+  EXPECT_GT(std::abs(r.steps[0].achieved), 15 * kDeg) << "the roll should land off square for this test";
+  EXPECT_EQ(r.drops, 0);
+  EXPECT_TRUE(r.steps[1].ok) << r.steps[1].failure;
+  EXPECT_NEAR(r.steps[1].achieved, -90 * kDeg, 3 * kDeg);
+  // Without the check (any tilt may yaw from the hang), the same yaw drops the cube.
+  EXPECT_EQ(run(10.0).drops, 1);
+}
+
 TEST(ModesSim, AYawFromTheHangJudgesTheCubeOffSquareToOneTwo) {
   SimRig rig(at_stack_latency(1));
   ModelQExecutor ex(rig.object_model(), GaitConfig{});

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 888, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 912, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -85,6 +85,8 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pinch_drag_light", &g->pinch_drag_light, "");
   b.add("pinch_drag_learn_rate", &g->pinch_drag_learn_rate, "");
   b.add("swing_radius", &g->swing_radius, "");
+  b.add("swing_radius_small", &g->swing_radius_small, "");
+  b.add("swing_small_below", &g->swing_small_below, "");
   b.add("roll_max_step", &g->roll_max_step, "");
   b.add("swing_gain", &g->swing_gain, "");
   b.add("swing_gain_learn_rate", &g->swing_gain_learn_rate, "");
@@ -126,6 +128,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("yaw_from_hanging", &g->yaw_from_hanging, "");
   b.add("yaw_hang_tol", &g->yaw_hang_tol, "");
   b.add("yaw_hang_depth", &g->yaw_hang_depth, "");
+  b.add("yaw_hang_max_tilt", &g->yaw_hang_max_tilt, "");
   b.add("pose_window", &g->pose_window, "");
 }
 

@@ -916,8 +916,10 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     const double depth = std::max(0.002, axle_light_z_ - (servo_start_com_.z() + pinch_drag_[1]));
     const double aa = std::clamp(a / swing_gain_, -2.0, 2.0);
     const double c = std::cos(aa);
-    const double rho = (c > 0.05 && !cfg_.swing_lower) ? std::clamp(depth / c, cfg_.swing_radius_min, cfg_.swing_radius)
-                                                         : cfg_.swing_radius;
+    const double radius = (cfg_.swing_radius_small > 0.0 && std::abs(aa) < cfg_.swing_small_below)
+                              ? cfg_.swing_radius_small
+                              : cfg_.swing_radius;
+    const double rho = (c > 0.05 && !cfg_.swing_lower) ? std::clamp(depth / c, cfg_.swing_radius_min, radius) : radius;
     swing_asked_ = aa;
     swing_rho_ = rho;
     return Eigen::Vector2d(-rho * std::sin(aa), axle_light_z_ - rho * std::cos(aa) - pinch_drag_[1]);
@@ -1169,11 +1171,15 @@ bool ModelQExecutor::yaw_from_hang_ok() const {
   const double p = object_.yaw_period;
   double residual = yaw_residual() - palm();
   if (p > 0.0) residual -= p * std::round(residual / p);
+  // 3-4 take it at the palm limit, where they cannot square a tilt about the pinch axle.
+  const double tilt = tilt_about_pinch_axle();
   const bool ok = stroke_only ||
-                  (below < cfg_.yaw_hang_depth && residual * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol);
+                  (below < cfg_.yaw_hang_depth && residual * std::copysign(1.0, action_.magnitude) > -cfg_.yaw_hang_tol &&
+                   std::abs(tilt) <= cfg_.yaw_hang_max_tilt);
   if (trace_) {
-    trace(fmt("yaw from the hang: residual %.1f deg, %.1f mm below the settled height%s -> %s", residual * 180 / M_PI,
-              1e3 * below, stroke_only ? ", palm stroke only" : "", ok ? "no settle" : "settle first"));
+    trace(fmt("yaw from the hang: residual %.1f deg, tilt %.1f deg, %.1f mm below the settled height", residual * 180 / M_PI,
+              tilt * 180 / M_PI, 1e3 * below) +
+          (stroke_only ? ", palm stroke only" : "") + (ok ? " -> no settle" : " -> settle first"));
   }
   return ok;
 }

@@ -176,6 +176,11 @@ struct GaitConfig {
   // a yaw can start from that hang (yaw_from_hanging; from 9 mm it dropped the cube in 7 of 8 mixed
   // sequences, 3-4 taking it too low at the palm limit). Roll errors and times are unchanged.
   double swing_radius = 0.005;
+  // Small swings (asked below swing_small_below) from swing_radius_small instead (0: never): the
+  // gravity torque that overcomes the axle's static torsion grows with the radius, so they land nearer
+  // their aim (at 5 mm a 15 deg swing often stalled 7-12 deg short).
+  double swing_radius_small = 0.0;
+  double swing_small_below = 0.70;       // rad (40 deg)
   // Roll.
   double roll_max_step = 1.66;           // rad (95 deg) per swing
   double swing_gain = 0.93;              // landed / asked swing angle, first guess (learned)
@@ -247,6 +252,11 @@ struct GaitConfig {
   bool yaw_from_hanging = true;
   double yaw_hang_tol = 0.035;           // rad (2 deg)
   double yaw_hang_depth = 0.003;         // m: and only hanging at most this far below the settled height
+  // ... and only with the cube square about the pinch axle within this: a roll that landed off square
+  // (a small one, or one kept in the landing band) is squared by the settle first. Skipped, 3-4 took a
+  // cube rolled 17 deg at the palm limit and dropped it (`--sequence "roll:15,yaw:90,roll:-15,yaw:-90,
+  // roll:20,yaw:-90"`, seeds 1, 3 and 4).
+  double yaw_hang_max_tilt = 0.09;       // rad (5 deg)
   int pose_window = 5;                   // frames averaged for a measurement
 };
 
