@@ -309,7 +309,7 @@ TEST(ModesSim, ATiltThreeFourCannotSquareIsLeftToOneTwo) {
 // A roll right after a yaw that left the palm far from zero: the cube is square to 1-2 and 40 deg off
 // square to 3-4, which squeezed it out of the hand when they took it so (the stack's random goals, yaw
 // 38-55 deg then a roll). The palm turns back first with 1-2 pinching; the roll then lands, about hand x,
-// with the yaw undone (roll_palm_back_pair). With the turn back disabled the same roll drops the cube.
+// with the yaw undone (palm_back_before_take). With the turn back disabled the same roll drops the cube.
 TEST(ModesSim, ARollWithThePalmFarFromZeroTurnsItBackWithOneTwoFirst) {
   // At the stack's pose latency (3 frames), like the characterization that found it.
   auto run = [](double yaw, const GaitConfig& g, Eigen::Quaterniond* q0, Eigen::Quaterniond* q1) {
@@ -333,8 +333,34 @@ TEST(ModesSim, ARollWithThePalmFarFromZeroTurnsItBackWithOneTwoFirst) {
               6 * kDeg) << yaw;
   }
   GaitConfig never;
-  never.roll_palm_back_pair = 10.0;  // 3-4 take the cube where it is
+  never.palm_back_before_take = 10.0;  // 3-4 take the cube where it is
   EXPECT_FALSE(run(40.0, never, &q0, &q1)) << "the take 40 deg off square no longer drops the cube: retune the test";
+}
+
+// A y or z step right after a yaw that left the palm 44 deg from zero: 3-4 would take a cube 44 deg off
+// square to them, and dropped it as 1-2 let go (5 of 40 random mode sequences). The palm turns back
+// first with 1-2 pinching, as for a roll, and the step is made with the yaw undone.
+TEST(ModesSim, ATranslationWithThePalmFarFromZeroTurnsItBackFirst) {
+  auto run = [](Mode m, double mag, const GaitConfig& g, Eigen::Vector3d* moved) {
+    SimRig rig(at_stack_latency(16));
+    ModelQExecutor ex(rig.object_model(), g);
+    EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
+    EXPECT_EQ(rig.act(ex, {Mode::kRotZ, -44 * kDeg}).status, Status::kDone);
+    const auto s0 = rig.sim().object_state().pose.position;
+    const StepResult s = rig.act(ex, {m, mag});
+    const auto s1 = rig.sim().object_state().pose.position;
+    *moved = Eigen::Vector3d(s1[0] - s0[0], s1[1] - s0[1], s1[2] - s0[2]);
+    EXPECT_TRUE(s.status == Status::kDone || rig.sim().dropped()) << s.failure;
+    return !rig.sim().dropped();
+  };
+  Eigen::Vector3d d;
+  ASSERT_TRUE(run(Mode::kTransY, 0.003, GaitConfig{}, &d));
+  EXPECT_NEAR(d.y(), 0.003, 0.0015);
+  ASSERT_TRUE(run(Mode::kTransZ, 0.003, GaitConfig{}, &d));
+  EXPECT_NEAR(d.z(), 0.003, 0.0015);
+  GaitConfig never;
+  never.palm_back_before_take = 10.0;  // 3-4 take the cube where it is
+  EXPECT_FALSE(run(Mode::kTransY, 0.003, never, &d)) << "the take 44 deg off square no longer drops the cube: retune the test";
 }
 
 // A yaw from a roll's hang skips the settle only if the cube's yaw off square to 1-2 leaves the slip at

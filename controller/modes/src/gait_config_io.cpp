@@ -28,7 +28,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open_s", &g->pair_open_s, "");
   b.add("pair_preapproach", &g->pair_preapproach, "");
   b.add("pair_open_to_preapproach", &g->pair_open_to_preapproach, "");
-  b.add("roll_palm_back_pair", &g->roll_palm_back_pair, "");
+  b.add("palm_back_before_take", &g->palm_back_before_take, "");
   b.add("goal_roll_band", &g->goal_roll_band, "");
   b.add("regrasp_max_tilt", &g->regrasp_max_tilt, "");
   b.add("regrasp_swing_tol", &g->regrasp_swing_tol, "");

@@ -809,7 +809,16 @@ void ModelQExecutor::plan_wait_rest(const std::string& name, double min_s, doubl
 // ---------------------------------------------------------------------------------------------------
 // Composite steps
 
+void ModelQExecutor::plan_palm_back_before_take(const std::string& what) {
+  // Far off square to 3-4 (square to 1-2, with the palm turned), the object turns back with the palm
+  // while 1-2 pinch it, before 3-4 take it (palm_back_before_take).
+  if (plan_grasp_ != GraspState::kPair || std::abs(palm()) <= cfg_.palm_back_before_take) return;
+  if (trace_) trace(fmt("%s: palm at %.1f deg: back to zero with 1-2 before 3-4 take", what.c_str(), palm() * 180 / M_PI));
+  plan_palm([] { return 0.0; }, what + ": palm to zero, 1-2 pinching");
+}
+
 void ModelQExecutor::plan_settle() {
+  plan_palm_back_before_take("settle");
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
   if (cfg_.settle_palm_to_residual && object_.yaw_period > 0.0) {
@@ -874,11 +883,7 @@ void ModelQExecutor::plan_yaw_regrasp() {
 void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   cycle_target_ = cycle_target;
   cycle_q0_ = orientation();
-  // Far off square to 3-4, the object turns back with the palm while 1-2 pinch it (gait comment).
-  if (plan_grasp_ == GraspState::kPair && std::abs(palm()) > cfg_.roll_palm_back_pair) {
-    if (trace_) trace(fmt("roll: palm at %.1f deg: back to zero with 1-2 before 3-4 take", palm() * 180 / M_PI));
-    plan_palm([] { return 0.0; }, "roll: palm to zero, 1-2 pinching");
-  }
+  plan_palm_back_before_take("roll");
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
   // (Partly open only with the palm at zero: turning it, the pads would sweep round the object.)
   if (plan_grasp_ == GraspState::kBoth) plan_open_pair(std::abs(palm()) <= cfg_.palm_tol);
@@ -1326,6 +1331,7 @@ bool ModelQExecutor::plan_next() {
       } else {
         stage_ = 1;
       }
+      plan_palm_back_before_take(y ? "y" : "z");
       if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
       if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
       plan_servo([t] { return t; }, y ? "y: move" : "z: move", cfg_.servo_tol, false, true);

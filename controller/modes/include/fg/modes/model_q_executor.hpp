@@ -76,11 +76,13 @@ struct GaitConfig {
   // anyway), if the object has turned only about the pinch axle since that light pinch (its extent
   // along the axle is the same): the placement starts sooner.
   bool pair_open_to_preapproach = true;
-  // A roll with the palm turned farther than this from zero (the object square to 1-2, so this far off
-  // square to 3-4) first turns the palm back with 1-2 still pinching, the object with it; 3-4 then take
-  // it square. Taken as it was, 3-4 squeezed a cube 40 deg off square out of the hand (yaw 40 deg, then
-  // roll 90: dropped, seed 1; at 30 deg it slipped square). rad.
-  double roll_palm_back_pair = 0.26;
+  // A roll or a translation with the palm turned farther than this from zero (the object square to 1-2,
+  // so this far off square to 3-4) first turns the palm back with 1-2 still pinching, the object with it
+  // (the action then includes that yaw back); 3-4 then take it square. Taken as it was, 3-4 squeezed a
+  // cube 40 deg off square out of the hand (yaw 40 deg, then roll 90: dropped, seed 1; at 30 deg it
+  // slipped square), and 5 of 40 random mode sequences dropped it in a y or z step after a yaw that
+  // left the palm at 40-50 deg (`--sequence "yaw:35,z:3,yaw:-45,y:3" --seed 16`). rad.
+  double palm_back_before_take = 0.26;
   // The goals a cube can be brought to (hold_distance): square orientations at any yaw, and rolled at
   // most this far (rad) from square about 1-2's axle. The landing band holds such a roll, but a later
   // regrasp or take squares it again, so it has to come last with only palm strokes after it, an order
@@ -339,6 +341,7 @@ class ModelQExecutor : public ModeExecutor {
 
   // Planning of the next phases of the running job; false when the job is complete.
   bool plan_next();
+  void plan_palm_back_before_take(const std::string& what);
   void plan_settle();
   void plan_close_fingers(double squeeze, double speed = 0.0);  // speed 0: finger_approach_speed
   // to_preapproach: only as far as the pre-approach position (pair_open_to_preapproach), else fully.
