@@ -363,6 +363,30 @@ TEST(ModesSim, ATranslationWithThePalmFarFromZeroTurnsItBackFirst) {
   EXPECT_FALSE(run(Mode::kTransY, 0.003, never, &d)) << "the take 44 deg off square no longer drops the cube: retune the test";
 }
 
+// The truck's pinch drifted 11.7 mm along 1-2's axle (x) in a settle; 3-4 then took it off centre for a
+// z step and it pivoted out of the hand. The step is refused before 3-4 take it, the truck held.
+TEST(ModesSim, ATranslationOfAnObjectFarOffCentreAlongTheAxleIsRefused) {
+  auto run = [](double max_offset) {
+    CharacterizeOptions o;
+    o.object = "truck";
+    o.seed = 8;
+    o.min_latency_frames = o.max_latency_frames = 3;
+    GaitConfig g = gait_for("truck");
+    g.take_max_offset = max_offset;
+    o.gait = g;
+    o.sequence = {{Mode::kTransY, -0.002}, {Mode::kTransZ, 0.005}, {Mode::kRotZ, 45 * kDeg}, {Mode::kTransZ, 0.002}};
+    CharacterizeResult r;
+    run_sequence_suite(o, &r);
+    return r;
+  };
+  const CharacterizeResult r = run(gait_for("truck").take_max_offset);
+  ASSERT_EQ(r.steps.size(), 4u);
+  EXPECT_EQ(r.drops, 0);
+  EXPECT_FALSE(r.steps[3].ok);
+  EXPECT_NE(r.steps[3].failure.find("off centre along 1-2's axle (x)"), std::string::npos) << r.steps[3].failure;
+  EXPECT_EQ(run(1.0).drops, 1) << "taken off centre, the truck no longer drops: retune the test";
+}
+
 // A yaw from a roll's hang skips the settle only if the cube's yaw off square to 1-2 leaves the slip at
 // the palm limit clear of 45 deg. That residual is judged against the palm, not the hand: after a palm
 // stroke of -7 deg the cube is 7 deg off square to the hand but square to 1-2, and a +66 deg yaw goes

@@ -167,6 +167,15 @@ void ModelQExecutor::begin_action(const Action& action, int64_t utime, const Pos
     fail("not with the " + object_.name + ": its gait has no " + why + " that keep it in the hand");
     return;
   }
+  // Off centre along 1-2's axle (x drifts with the pinch and no mode recentres it), 3-4 would take the
+  // object off centre for a translation and it pivots out (take_max_offset).
+  if ((job == Job::kTransY || job == Job::kTransZ) && have_pose() && std::abs(com().x()) > cfg_.take_max_offset) {
+    now_ = utime;
+    failed_ = false;
+    fail(fmt("the object is %.1f mm off centre along 1-2's axle (x), where no mode recentres it: 3-4 would take it "
+             "off centre for the %s step", 1e3 * com().x(), job == Job::kTransY ? "y" : "z"));
+    return;
+  }
   action_ = action;
   start(job, utime, pose, motors);
 }
@@ -1290,6 +1299,21 @@ bool ModelQExecutor::plan_next() {
           return true;
         };
         phases_.push_back(std::move(check));
+      }
+      {
+        Phase centred;
+        centred.name = "yaw: centred for the take";
+        centred.tick = [this] {
+          if (!have_pose()) return true;
+          const Eigen::Vector3d c = com();
+          const double r = std::hypot(c.x(), c.y());
+          if (r > cfg_.take_max_offset) {
+            fail(fmt("the object is %.1f mm off the palm axis (x %.1f, y %.1f mm): 3-4 would take it off centre for the "
+                     "regrasp", 1e3 * r, 1e3 * c.x(), 1e3 * c.y()));
+          }
+          return true;
+        };
+        phases_.push_back(std::move(centred));
       }
       plan_yaw_regrasp();
       stage_ = stage_ + 1;

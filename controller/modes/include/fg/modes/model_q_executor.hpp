@@ -96,6 +96,13 @@ struct GaitConfig {
   // at 25-45 deg (scripts/fig9b.sh seeds 17 and 19: 39-42 deg, dropped; seed 20: 21.9 deg, went on).
   double regrasp_max_tilt = 0.44;
   double regrasp_swing_tol = 0.09;       // rad: newest frame this far from the window's mean = swinging
+  // 3-4 do not take an object whose centre of mass is farther than this (m) from the palm axis, for a
+  // yaw regrasp (judged at the palm limit), or along 1-2's axle (x), for a translation: the action fails
+  // first, 1-2 still pinching. Off centre, 3-4 took it off centre and it pivoted out of the hand: a
+  // sphere moved 13.7 mm in y and then yawed -110 deg (`--object sphere --seed 30 --sequence
+  // "roll:55,y:-8,z:4,y:-2,yaw:-110"`), a truck whose pinch had drifted 17.6 mm along x then moved in z
+  // (`--object truck --seed 8 --sequence "y:-2,z:5,yaw:45,z:2"`). No mode recentres x.
+  double take_max_offset = 0.008;
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
