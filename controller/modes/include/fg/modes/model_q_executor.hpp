@@ -101,8 +101,10 @@ struct GaitConfig {
   // first, 1-2 still pinching. Off centre, 3-4 took it off centre and it pivoted out of the hand: a
   // sphere moved 13.7 mm in y and then yawed -110 deg (`--object sphere --seed 30 --sequence
   // "roll:55,y:-8,z:4,y:-2,yaw:-110"`), a truck whose pinch had drifted 17.6 mm along x then moved in z
-  // (`--object truck --seed 8 --sequence "y:-2,z:5,yaw:45,z:2"`). No mode recentres x.
-  double take_max_offset = 0.008;
+  // (`--object truck --seed 8 --sequence "y:-2,z:5,yaw:45,z:2"`). No mode recentres x. At 8 mm a
+  // pushed Fig. 9b run (seed 13, 8.8 mm off) stopped that reaches the goal; 9.6 mm went on in a sphere's
+  // random sequence.
+  double take_max_offset = 0.010;
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
