@@ -81,18 +81,10 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     throw std::invalid_argument(
         "ObjectControl: no_progress_actions must be >= 0, progress_deg in [0, 45] and progress_mm in [0, 10]");
   if (cfg_.refuse_unholdable_goals) {
-    for (size_t i = 0; i < goals_.size(); ++i) {
-      Eigen::Quaterniond near;
-      const double d = exec_->hold_distance(goals_[i].orientation, &near);
-      if (!(d <= cfg_.tau_r_deg * kDeg)) {
-        char buf[512];
-        std::snprintf(buf, sizeof buf,
-                      "goal %zu (%s) cannot be held: the nearest orientation the modes leave the object held in "
-                      "is %.1f deg from it (goal threshold %.1f deg): %.5f,%.5f,%.5f,%.5f",
-                      i + 1, goals_[i].label.c_str(), d / kDeg, cfg_.tau_r_deg, near.w(), near.x(), near.y(), near.z());
-        throw std::invalid_argument(buf);
-      }
-    }
+    const std::string why = first_far_goal(
+        [this](const Eigen::Quaterniond& g, Eigen::Quaterniond* near) { return exec_->hold_distance(g, near); },
+        "cannot be held: the nearest orientation the modes leave the object held in");
+    if (!why.empty()) throw std::invalid_argument(why);
   }
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
   sigma_rx_ = std::clamp(cfg_.sigma_rx_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
@@ -101,15 +93,24 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
 }
 
 std::string ObjectControl::unreachable_goal(const Eigen::Quaterniond& start) const {
+  return first_far_goal(
+      [this, &start](const Eigen::Quaterniond& g, Eigen::Quaterniond* near) {
+        return exec_->reach_distance(start, g, near);
+      },
+      "is out of reach from the start: the nearest orientation the object's modes bring it to");
+}
+
+std::string ObjectControl::first_far_goal(
+    const std::function<double(const Eigen::Quaterniond&, Eigen::Quaterniond*)>& distance_to,
+    const char* what) const {
   for (size_t i = 0; i < goals_.size(); ++i) {
     Eigen::Quaterniond near;
-    const double d = exec_->reach_distance(start, goals_[i].orientation, &near);
+    const double d = distance_to(goals_[i].orientation, &near);
     if (!(d <= cfg_.tau_r_deg * kDeg)) {
       char buf[512];
-      std::snprintf(buf, sizeof buf,
-                    "goal %zu (%s) is out of reach from the start: the nearest orientation the object's modes "
-                    "bring it to is %.1f deg from it (goal threshold %.1f deg): %.5f,%.5f,%.5f,%.5f",
-                    i + 1, goals_[i].label.c_str(), d / kDeg, cfg_.tau_r_deg, near.w(), near.x(), near.y(), near.z());
+      std::snprintf(buf, sizeof buf, "goal %zu (%s) %s is %.1f deg from it (goal threshold %.1f deg): %.5f,%.5f,%.5f,%.5f",
+                    i + 1, goals_[i].label.c_str(), what, d / kDeg, cfg_.tau_r_deg, near.w(), near.x(), near.y(),
+                    near.z());
       return buf;
     }
   }

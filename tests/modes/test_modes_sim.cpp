@@ -53,6 +53,21 @@ RigConfig at_stack_latency(uint64_t seed, const std::string& object = "cube") {
   return rc;
 }
 
+// A sequence of steps from the canonical grasp at the stack's pose latency, as mode_characterize
+// --sequence runs it (the same seed gives the same run).
+CharacterizeResult run_sequence(const std::string& object, uint64_t seed, const GaitConfig& gait,
+                                const std::vector<std::pair<Mode, double>>& seq) {
+  CharacterizeOptions o;
+  o.object = object;
+  o.seed = seed;
+  o.min_latency_frames = o.max_latency_frames = 3;
+  o.gait = gait;
+  o.sequence = seq;
+  CharacterizeResult r;
+  run_sequence_suite(o, &r);
+  return r;
+}
+
 TEST(Characterize, ParsesASequenceAndNamesABadItem) {
   std::vector<std::pair<Mode, double>> seq;
   std::string why;
@@ -367,17 +382,10 @@ TEST(ModesSim, ATranslationWithThePalmFarFromZeroTurnsItBackFirst) {
 // z step and it pivoted out of the hand. The step is refused before 3-4 take it, the truck held.
 TEST(ModesSim, ATranslationOfAnObjectFarOffCentreAlongTheAxleIsRefused) {
   auto run = [](double max_offset) {
-    CharacterizeOptions o;
-    o.object = "truck";
-    o.seed = 8;
-    o.min_latency_frames = o.max_latency_frames = 3;
     GaitConfig g = gait_for("truck");
     g.take_max_offset = max_offset;
-    o.gait = g;
-    o.sequence = {{Mode::kTransY, -0.002}, {Mode::kTransZ, 0.005}, {Mode::kRotZ, 45 * kDeg}, {Mode::kTransZ, 0.002}};
-    CharacterizeResult r;
-    run_sequence_suite(o, &r);
-    return r;
+    return run_sequence("truck", 8, g,
+                        {{Mode::kTransY, -0.002}, {Mode::kTransZ, 0.005}, {Mode::kRotZ, 45 * kDeg}, {Mode::kTransZ, 0.002}});
   };
   const CharacterizeResult r = run(gait_for("truck").take_max_offset);
   ASSERT_EQ(r.steps.size(), 4u);
@@ -387,27 +395,14 @@ TEST(ModesSim, ATranslationOfAnObjectFarOffCentreAlongTheAxleIsRefused) {
   EXPECT_EQ(run(1.0).drops, 1) << "taken off centre, the truck no longer drops: retune the test";
 }
 
-// A yaw from a roll's hang skips the settle only if the cube's yaw off square to 1-2 leaves the slip at
-// the palm limit clear of 45 deg. That residual is judged against the palm, not the hand: after a palm
-// stroke of -7 deg the cube is 7 deg off square to the hand but square to 1-2, and a +66 deg yaw goes
-// without a settle (against the hand it settled first; and a cube 7 deg off square to 1-2 but square
-// to the hand passed, and dropped at the slip: scripts/fig9b.sh --seed 10).
 // A roll that lands off square (here 22 deg: the landing band keeps such landings) leaves the cube
 // hanging tilted about the pinch axle; a yaw from that hang would hand it to 3-4 at the palm limit, where
 // they cannot square it, and they dropped it. The yaw settles first (squaring it) instead.
 TEST(ModesSim, AYawAfterARollLeftOffSquareSettlesFirst) {
   auto run = [](double max_tilt) {
-    CharacterizeOptions o;
-    o.object = "cube";
-    o.seed = 6;
-    o.min_latency_frames = o.max_latency_frames = 3;
     GaitConfig g;
     g.yaw_hang_max_tilt = max_tilt;
-    o.gait = g;
-    o.sequence = {{Mode::kRotX, 25 * kDeg}, {Mode::kRotZ, -90 * kDeg}};
-    CharacterizeResult r;
-    run_sequence_suite(o, &r);
-    return r;
+    return run_sequence("cube", 6, g, {{Mode::kRotX, 25 * kDeg}, {Mode::kRotZ, -90 * kDeg}});
   };
   const CharacterizeResult r = run(GaitConfig{}.yaw_hang_max_tilt);
   ASSERT_EQ(r.steps.size(), 2u);
@@ -419,6 +414,11 @@ TEST(ModesSim, AYawAfterARollLeftOffSquareSettlesFirst) {
   EXPECT_EQ(run(10.0).drops, 1);
 }
 
+// A yaw from a roll's hang skips the settle only if the cube's yaw off square to 1-2 leaves the slip at
+// the palm limit clear of 45 deg. That residual is judged against the palm, not the hand: after a palm
+// stroke of -7 deg the cube is 7 deg off square to the hand but square to 1-2, and a +66 deg yaw goes
+// without a settle (against the hand it settled first; and a cube 7 deg off square to 1-2 but square
+// to the hand passed, and dropped at the slip: scripts/fig9b.sh --seed 10).
 TEST(ModesSim, AYawFromTheHangJudgesTheCubeOffSquareToOneTwo) {
   SimRig rig(at_stack_latency(1));
   ModelQExecutor ex(rig.object_model(), GaitConfig{});

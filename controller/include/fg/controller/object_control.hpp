@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -171,6 +172,10 @@ class ObjectControl {
   void on_action_done(const Estimate& before, const Estimate& after, TickOutput* out);
   double& sigma_for(modes::Mode m);
   double distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) const;
+  // The first goal farther than tau_r from the nearest orientation distance_to gives (rad, and that
+  // orientation), as "goal N (LABEL) WHAT is D deg from it ...", or "".
+  std::string first_far_goal(const std::function<double(const Eigen::Quaterniond&, Eigen::Quaterniond*)>& distance_to,
+                             const char* what) const;
   // Where t is from T_center in y and z (x is not controlled: the Model Q cannot translate along it).
   Eigen::Vector3d off_centre(const Eigen::Vector3d& t) const;
   modes::PoseEstimate to_pose(const fglcm::object_pose_t& p) const;
