@@ -378,6 +378,25 @@ TEST(ModesSim, ATranslationWithThePalmFarFromZeroTurnsItBackFirst) {
   EXPECT_FALSE(run(Mode::kTransY, 0.003, never, &d)) << "the take 44 deg off square no longer drops the cube: retune the test";
 }
 
+// Four z steps of -5 mm in a row: from about 10 mm below the settled height the next lowering slid the
+// cube out of 3-4's hold (seeds 1-3). The target is clamped z_min_below_settle below it; the step ends
+// short there, the cube held.
+TEST(ModesSim, LoweringStopsAtTheDeepestSafeHeight) {
+  const std::vector<std::pair<Mode, double>> down(4, {Mode::kTransZ, -0.005});
+  const CharacterizeResult r = run_sequence("cube", 1, GaitConfig{}, down);
+  EXPECT_EQ(r.drops, 0);
+  double total = 0.0;
+  for (const auto& st : r.steps) {
+    EXPECT_TRUE(st.ok) << st.failure;
+    total += st.achieved;
+  }
+  EXPECT_LT(total, -0.009);
+  EXPECT_GT(total, -(GaitConfig{}.z_min_below_settle + 0.0015));
+  GaitConfig off;
+  off.z_min_below_settle = 1.0;
+  EXPECT_EQ(run_sequence("cube", 1, off, down).drops, 1) << "lowered further, the cube no longer drops: retune the test";
+}
+
 // The truck's pinch drifted 11.7 mm along 1-2's axle (x) in a settle; 3-4 then took it off centre for a
 // z step and it pivoted out of the hand. The step is refused before 3-4 take it, the truck held.
 TEST(ModesSim, ATranslationOfAnObjectFarOffCentreAlongTheAxleIsRefused) {

@@ -48,13 +48,17 @@ int do_main(int argc, char** argv) {
   app.add_option("--out", out, "output folder for steps.csv, fig7.csv, steps.png, fig7.png (default runs/mode_characterize-OBJECT-sSEED)");
   app.add_option("--suite", suite,
                  "characterize (per-mode steps + Fig. 7), steps, fig7, acceptance (adds the mixed sequence "
-                 "and the randomised runs), or sequence (--sequence's steps)")
-      ->check(CLI::IsMember({"characterize", "steps", "fig7", "acceptance", "sequence"}));
+                 "and the randomised runs), sequence (--sequence's steps), or random (--runs sequences of "
+                 "--random-steps random steps each)")
+      ->check(CLI::IsMember({"characterize", "steps", "fig7", "acceptance", "sequence", "random"}));
+  int random_steps = 6;
+  app.add_option("--random-steps", random_steps, "steps per sequence in the random suite")->check(CLI::Range(1, 50));
   std::string sequence;
   app.add_option("--sequence", sequence,
                  "steps from the canonical grasp, comma-separated MODE:VALUE[xN] (yaw, roll in deg; y, z in mm; "
                  "xN repeats), e.g. yaw:+90x5,roll:-90,z:-5; implies --suite sequence");
-  app.add_option("--runs", o.randomised_runs, "randomised runs in the acceptance suite")->check(CLI::Range(0, 200));
+  app.add_option("--runs", o.randomised_runs, "randomised runs in the acceptance suite, or sequences in the random suite")
+      ->check(CLI::Range(0, 1000));
   app.add_option("--models-dir", o.models_dir, "models directory (default: the build tree's)");
   o.min_latency_frames = o.max_latency_frames = 3;
   app.add_option("--latency-frames", o.min_latency_frames,
@@ -123,18 +127,23 @@ int do_main(int argc, char** argv) {
     if (suite == "characterize" || suite == "fig7") fg::modes::run_fig7_suite(o, &r);
     if (suite == "acceptance") fg::modes::run_acceptance_suite(o, &r);
     if (suite == "sequence") fg::modes::run_sequence_suite(o, &r);
+    if (suite == "random") fg::modes::run_random_suite(o, &r, random_steps);
   } catch (const fg::sim::SimError& e) {
     std::fprintf(stderr, "mode_characterize: %s\n", e.what());
     return 3;
   }
 
-  if (suite != "sequence") {
+  if (suite != "sequence" && suite != "random") {
     print_table(fg::modes::summarize(r.steps, "steps"), "per-step displacement from the canonical grasp (truth)");
   }
   if (suite == "acceptance") {
     print_table(fg::modes::summarize(r.steps, "randomised"), "randomised runs (truth)");
   }
   if (suite == "sequence") print_table(fg::modes::summarize(r.steps, "sequence"), "the sequence's steps (truth)");
+  if (suite == "random") {
+    std::printf("\nrandom sequences: %d of %d steps, with a drop: %d, stopped with the object held: %d\n",
+                r.random_sequences, random_steps, r.random_drops, r.random_failures);
+  }
   std::printf("\ncumulative: yaw +%.1f / -%.1f deg, roll +%.1f / -%.1f deg, y +%.1f / -%.1f mm, z +%.1f / -%.1f mm\n",
               r.yaw_pos / kDeg, r.yaw_neg / kDeg, r.roll_pos / kDeg, r.roll_neg / kDeg, r.y_pos * 1e3, r.y_neg * 1e3,
               r.z_pos * 1e3, r.z_neg * 1e3);

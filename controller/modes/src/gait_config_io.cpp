@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 920, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 928, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -76,6 +76,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("slip_floor_hold_s", &g->slip_floor_hold_s, "");
   b.add("slip_floor_progress", &g->slip_floor_progress, "");
   b.add("z_floor_regrips", &g->z_floor_regrips, "");
+  b.add("z_min_below_settle", &g->z_min_below_settle, "");
   b.add("servo_min_below_contact", &g->servo_min_below_contact, "");
   b.add("axle_z", &g->axle_z, "");
   b.add("axle_z_light", &g->axle_z_light, "");

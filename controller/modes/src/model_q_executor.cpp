@@ -1339,8 +1339,13 @@ bool ModelQExecutor::plan_next() {
     case Job::kTransY:
     case Job::kTransZ: {
       const bool y = job_ == Job::kTransY;
+      const double z_floor = axle_z_ - cfg_.settle_drop - cfg_.z_min_below_settle;
       const Eigen::Vector2d t(start_com_.y() + (y ? action_.magnitude : 0.0),
-                              start_com_.z() + (y ? 0.0 : action_.magnitude));
+                              std::max(std::min(start_com_.z(), z_floor), start_com_.z() + (y ? 0.0 : action_.magnitude)));
+      if (stage_ == 0 && trace_ && !y && t.y() > start_com_.z() + action_.magnitude + 1e-4) {
+        trace(fmt("z: the target is clamped %.1f mm below the settled height (z_min_below_settle)",
+                  1e3 * cfg_.z_min_below_settle));
+      }
       if (stage_ > 0) {
         // A lowering that stopped at the grip floor regrips (1-2 pinch, 3-4 let go and take afresh, 1-2
         // open) and goes on: from a fresh take it slips further (z 10 mm down from 5.5-5.7 on 3 of 4

@@ -324,6 +324,40 @@ void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
   time_per_90(r, "steps");
 }
 
+std::vector<std::pair<Mode, double>> random_sequence(uint64_t seed, int run, int steps) {
+  std::mt19937_64 rng(seed * 100000 + static_cast<uint64_t>(run));
+  std::uniform_int_distribution<int> mode(0, 3), sign(0, 1), rot(1, 36), ymm(2, 8), zmm(2, 6);
+  std::vector<std::pair<Mode, double>> seq;
+  for (int i = 0; i < steps; ++i) {
+    const double sg = sign(rng) ? 1.0 : -1.0;
+    switch (mode(rng)) {
+      case 0: seq.emplace_back(Mode::kRotZ, sg * 5 * rot(rng) * kDeg); break;
+      case 1: seq.emplace_back(Mode::kRotX, sg * 5 * rot(rng) * kDeg); break;
+      case 2: seq.emplace_back(Mode::kTransY, sg * 1e-3 * ymm(rng)); break;
+      default: seq.emplace_back(Mode::kTransZ, sg * 1e-3 * zmm(rng)); break;
+    }
+  }
+  return seq;
+}
+
+void run_random_suite(const CharacterizeOptions& o, CharacterizeResult* r, int random_steps) {
+  for (int run = 1; run <= o.randomised_runs; ++run) {
+    const auto seq = random_sequence(o.seed, run, random_steps);
+    std::string text;
+    for (const auto& [m, v] : seq) {
+      const bool rotation = is_rotation(m);
+      text += (text.empty() ? "" : ",") + std::string(mode_name(m)) + ":" +
+              fmt("%.0f", rotation ? v / kDeg : v * 1e3);
+    }
+    const BlockResult b = run_block(o, "random", fmt("random sequence %.0f: ", run) + text, seq,
+                                    o.seed * 100000 + static_cast<uint64_t>(run), run);
+    ++r->random_sequences;
+    r->random_drops += b.dropped ? 1 : 0;
+    r->random_failures += (b.failures > 0 && !b.dropped) ? 1 : 0;
+    absorb_block(b, r);
+  }
+}
+
 void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
   absorb_block(run_block(o, "sequence", "sequence of " + std::to_string(o.sequence.size()) + " steps", o.sequence,
                          o.seed),

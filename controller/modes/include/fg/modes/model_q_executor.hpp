@@ -172,6 +172,12 @@ struct GaitConfig {
   // A z step down that stopped at the grip floor regrips and goes on, up to this many times (1-2 pinch,
   // 3-4 let go and take afresh, 1-2 open): the fresh take can slip further (the paper's "regripping").
   int z_floor_regrips = 1;
+  // No translation takes the centre of mass lower than this below the settled height (axle_z -
+  // settle_drop): the target is clamped there and the step ends short. In random 12-step sequences
+  // three z steps down in a row took the cube 10 mm below it in 3-4's hold, and the next one slid it
+  // out (`--suite random --random-steps 12 --seed 3`, sequences 26 and 87). The acceptance suite's z
+  // steps go 8-10.5 mm down.
+  double z_min_below_settle = 0.011;
   double servo_min_below_contact = 0.10;  // s never goes below contact - this (grip kept)
   // Geometry (hand frame), m.
   // The pads sit lower under a light pinch (the distal links curl less): one axle height per pinch.

@@ -102,6 +102,8 @@ struct CharacterizeResult {
   double mixed_final_error = -1.0;   // rad
   double yaw_s_per_90 = 0.0, roll_s_per_90 = 0.0;
   int randomised_runs = 0, randomised_drops = 0;
+  // The random suite: sequences run, with a drop, with a step that failed (refused or stopped, held).
+  int random_sequences = 0, random_drops = 0, random_failures = 0;
   std::vector<std::string> notes;
 };
 
@@ -109,6 +111,12 @@ void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r);
 void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r);
 void run_acceptance_suite(const CharacterizeOptions& o, CharacterizeResult* r);
 void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r);
+// randomised_runs sequences of random_steps random steps each from the canonical grasp (yaw or roll of
+// 5-180 deg in 5 deg steps, y of 2-8 mm, z of 2-6 mm, either sign; seeded from o.seed): what no fixed
+// suite asks, to find the states in which a mode drops the object.
+void run_random_suite(const CharacterizeOptions& o, CharacterizeResult* r, int random_steps = 6);
+// The random suite's sequence number `run` (1-based) for seed `seed`.
+std::vector<std::pair<Mode, double>> random_sequence(uint64_t seed, int run, int steps);
 
 // A sequence of steps as text: comma-separated MODE:VALUE[xN], MODE one of yaw, roll (VALUE in deg, at
 // most 360 in size), y, z (VALUE in mm, at most 20), N a repeat count 1-100; e.g. "yaw:+90x5,roll:-15,z:-5".
