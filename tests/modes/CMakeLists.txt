@@ -31,7 +31,7 @@ if(TARGET fg_modes_sim)
            COMMAND mode_characterize --object cube --seed 1 --sequence "yaw:+5x2,z:+2" --out ${CMAKE_CURRENT_BINARY_DIR}/seq_run)
   set_tests_properties(modes.mode_characterize.sequence PROPERTIES LABELS modes TIMEOUT 120
                        PASS_REGULAR_EXPRESSION "yaw \\+5 deg +2 +0 .*yaw_deg=0.0 roll_deg=0.0 ytrans_mm=0.0 ztrans_mm=0.0 drops=0")
-  # Five random sequences of six steps (the random suite found eight ways to drop the cube): none drops
+  # Five random sequences of six steps (the random suite found six ways to drop the cube): none drops
   # it and none stops.
   add_test(NAME modes.mode_characterize.random_sequences
            COMMAND mode_characterize --object cube --seed 1 --suite random --runs 5 --out ${CMAKE_CURRENT_BINARY_DIR}/random_run)
