@@ -213,18 +213,7 @@ int do_main(int argc, char** argv) {
     // A goal the object's gait cannot bring it to from this start (a gait without rolls only yaws it)
     // is refused here rather than by the mode library once the run has begun.
     if (cfg.refuse_unholdable_goals) {
-      if (const std::string far = ctl->unreachable_goal(start); !far.empty()) {
-        const auto& g = mode_cfg.gait;
-        char limits[200] = "";
-        if (!g.can_roll && g.can_regrasp) {
-          std::snprintf(limits, sizeof limits, "; the %s's gait has no rolls: it only yaws it", o.object.c_str());
-        } else if (!g.can_roll) {
-          std::snprintf(limits, sizeof limits,
-                        "; the %s's gait has no rolls and no yaw regrasps: it only yaws it with the palm, within "
-                        "+-%.0f deg of the start", o.object.c_str(), g.palm_limit * 180.0 / M_PI);
-        }
-        throw std::invalid_argument(far + limits);
-      }
+      if (const std::string far = ctl->unreachable_goal(start); !far.empty()) throw std::invalid_argument(far);
     }
   } catch (const std::exception& e) {
     FG_LOG_ERROR("bad task: %s", e.what());

@@ -93,11 +93,13 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
 }
 
 std::string ObjectControl::unreachable_goal(const Eigen::Quaterniond& start) const {
-  return first_far_goal(
+  const std::string why = first_far_goal(
       [this, &start](const Eigen::Quaterniond& g, Eigen::Quaterniond* near) {
         return exec_->reach_distance(start, g, near);
       },
       "is out of reach from the start: the nearest orientation the object's modes bring it to");
+  const std::string limits = why.empty() ? "" : exec_->reach_limits();
+  return limits.empty() ? why : why + "; " + limits;
 }
 
 std::string ObjectControl::first_far_goal(

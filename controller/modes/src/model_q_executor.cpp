@@ -396,6 +396,13 @@ double ModelQExecutor::reach_distance(const Eigen::Quaterniond& start, const Eig
   return reach.angularDistance(goal);
 }
 
+std::string ModelQExecutor::reach_limits() const {
+  if (cfg_.can_roll) return "";
+  if (cfg_.can_regrasp) return "the " + object_.name + "'s gait has no rolls: it only yaws it";
+  return fmt("the %s's gait has no rolls and no yaw regrasps: it only yaws it with the palm, within +-%.0f deg of the "
+             "start", object_.name.c_str(), cfg_.palm_limit * 180 / M_PI);
+}
+
 double ModelQExecutor::yaw_residual() const {
   if (object_.yaw_period <= 0.0 || !have_pose()) return 0.0;
   return planar_residual(orientation().toRotationMatrix(), 0, 1, object_.yaw_period);  // about z: x-y plane

@@ -88,6 +88,8 @@ class ModeExecutor {
     (void)start;
     return hold_distance(goal, nearest);
   }
+  // What limits that reach beyond what can be held, in words ("" if nothing): said with a refusal.
+  virtual std::string reach_limits() const { return ""; }
 };
 
 }  // namespace fg::modes

@@ -313,6 +313,7 @@ class ModelQExecutor : public ModeExecutor {
   // +-palm_limit, or by any yaw with can_regrasp.
   double reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
                         Eigen::Quaterniond* nearest = nullptr) const override;
+  std::string reach_limits() const override;
 
   // Extensions beyond the lead's interface (used by tools and tests).
   bool busy() const { return busy_; }
