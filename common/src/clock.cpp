@@ -132,6 +132,16 @@ class LockstepTickSource final : public TickSource {
  private:
   void on_clock(const fglcm::sim_clock_t& m) {
     if (left_) return;
+    if (m.tick == kRollCallTick) {
+      // The master's roll call before the run: ready (the process handles messages only once it waits
+      // for its first tick, with its subscriptions made). Ignored once the run has started.
+      if (have_tick_) return;
+      fglcm::sim_ack_t a{};
+      a.tick = kRollCallTick;
+      a.participant = participant_;
+      bus_.publish(channels::kSimAck, a);
+      return;
+    }
     if (have_tick_ && m.tick == current_.tick && m.utime == current_.utime) {
       // A repeat of the current tick (the master re-sends until everyone answered): answer again if the
       // work for it is already done.

@@ -34,6 +34,9 @@ int8_t parse_process_name(const std::string& name) {
 LockstepMaster::LockstepMaster(Bus& bus, LockstepMasterOptions options)
     : bus_(bus), options_(std::move(options)), live_(options_.participants), acks_(bus, channels::kSimAck) {
   acks_.set_callback([this](const fglcm::sim_ack_t& a) {
+    // A roll call's answer after the start (to a stray or hostile roll call) would hide when its sender
+    // is next due.
+    if (a.tick == kRollCallTick && started_) return;
     last_ack_[a.participant] = a;
     if (a.next_due_utime == kLeavingUtime) {
       const auto it = std::find(live_.begin(), live_.end(), a.participant);
@@ -43,6 +46,46 @@ LockstepMaster::LockstepMaster(Bus& bus, LockstepMasterOptions options)
       }
     }
   });
+}
+
+std::vector<int8_t> LockstepMaster::wait_for_participants() {
+  using SteadyClock = std::chrono::steady_clock;
+  const auto deadline =
+      SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                               std::chrono::duration<double>(options_.startup_timeout_s));
+  const auto resend = std::chrono::duration_cast<SteadyClock::duration>(
+      std::chrono::duration<double>(options_.resend_interval_s));
+  fglcm::sim_clock_t call{};
+  call.tick = kRollCallTick;
+  call.next_utime = 1;
+  auto heard = [this](int8_t p) {
+    const auto it = last_ack_.find(p);
+    return it != last_ack_.end() && it->second.tick == kRollCallTick;
+  };
+  auto last_send = SteadyClock::now() - resend;
+  while (!std::all_of(live_.begin(), live_.end(), heard)) {
+    const auto now = SteadyClock::now();
+    if (shutdown_requested() || now > deadline) break;
+    if (now - last_send >= resend) {
+      bus_.publish(channels::kSimClock, call);
+      last_send = now;
+    }
+    bus_.wait_for(std::chrono::milliseconds(5));
+  }
+  std::vector<int8_t> dropped;
+  if (shutdown_requested()) return dropped;
+  for (auto it = live_.begin(); it != live_.end();) {
+    if (heard(*it)) {
+      ++it;
+      continue;
+    }
+    FG_LOG_ERROR("lockstep: %s did not answer the roll call within %.1f s: dropping it", process_name(*it).c_str(),
+                 options_.startup_timeout_s);
+    dropped.push_back(*it);
+    ++dropped_total_;
+    it = live_.erase(it);
+  }
+  return dropped;
 }
 
 LockstepMaster::Result LockstepMaster::tick(int64_t utime, int64_t tick, int64_t next_utime) {

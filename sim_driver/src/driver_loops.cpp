@@ -89,6 +89,11 @@ LoopReport run_lockstep(Bus& bus, DriverNode& node, const LoopOptions& options) 
   // scoring): at 4 kB a message, each woken reader on udpm made truth on every status tick the largest
   // single cost of a lockstep tick. With no participants (a bare simulation) it follows every tick.
   int64_t participants_due = 0;
+  // Nothing of the run is published before every participant is subscribed (kRollCallTick).
+  for (int8_t p : master.wait_for_participants()) {
+    node.participant_dropped(process_name(p));
+    ++rep.participants_dropped;
+  }
   while (!shutdown_requested()) {
     auto t0 = Clock::now();
     node.tick(node.sim_utime(), options.participants.empty() || node.sim_utime() >= participants_due);

@@ -12,6 +12,7 @@
 
 #include "fg/common/clock.hpp"
 #include "fg/common/lockstep.hpp"
+#include "fg/common/safe_subscriber.hpp"
 #include "fglcm/health_t.hpp"
 
 namespace {
@@ -144,6 +145,55 @@ TEST(Lockstep, AParticipantThatLeavesIsNotWaitedFor) {
   a.join();
   EXPECT_TRUE(dut.live().empty());
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+}
+
+// A participant that starts after the master: the master's roll call waits for it, so what the master
+// publishes before its first tick (sim_driver: the first truth and motor status) reaches it.
+TEST(Lockstep, TheRunStartsOnlyOnceEveryParticipantAnsweredTheRollCall) {
+  const std::string url = private_udpm_url(4);
+  fg::Bus bus(url);
+  fg::LockstepMasterOptions mo;
+  mo.participants = {fglcm::health_t::PROC_CONTROLLER};
+  mo.startup_timeout_s = 10.0;
+  mo.ack_timeout_s = 0.5;
+  fg::LockstepMaster dut(bus, mo);
+  std::atomic<int> states_before_first_tick{-1};
+  std::vector<int64_t> acted;
+  std::thread a([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));  // starts late
+    fg::Bus b(url);
+    int states = 0;
+    fg::SafeSubscriber<fglcm::health_t> sub(b, "TEST_STATE");
+    sub.set_callback([&](const fglcm::health_t&) { ++states; });
+    fg::TickSourceOptions o;
+    o.mode = fg::ClockMode::kSim;
+    o.rate_hz = 100.0;
+    o.participant = fglcm::health_t::PROC_CONTROLLER;
+    o.master_timeout_s = 0.5;
+    auto ticks = fg::make_tick_source(b, o);
+    fg::TickSource::Tick t;
+    while (ticks->next(&t)) {
+      if (acted.empty()) states_before_first_tick = states;
+      acted.push_back(t.utime);
+      ticks->done();
+    }
+  });
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(dut.wait_for_participants().empty());
+  EXPECT_GT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0.3);
+  fglcm::health_t state{};
+  state.process = fglcm::health_t::PROC_SIM_DRIVER;
+  bus.publish("TEST_STATE", state);
+  int64_t t = 0;
+  for (int64_t k = 0; k < 30; ++k) {
+    const auto r = dut.tick(t, k, t + 10000);
+    ASSERT_TRUE(r.dropped.empty()) << "tick " << k;
+    t = r.earliest_due_utime;
+  }
+  a.join();  // the master falls silent: the participant stops after 0.5 s
+  EXPECT_EQ(states_before_first_tick.load(), 1);
+  ASSERT_GE(acted.size(), 29u);
+  EXPECT_EQ(acted.front(), 0);
 }
 
 TEST(Clock, ParseMode) {

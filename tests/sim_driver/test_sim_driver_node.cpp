@@ -13,6 +13,7 @@
 
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
+#include "fg/common/lockstep.hpp"
 #include "fg/common/safe_subscriber.hpp"
 #include "fg/sim/driver_loops.hpp"
 #include "fg/sim/driver_node.hpp"
@@ -65,16 +66,21 @@ class FakeController {
 
  private:
   void on_clock(const fglcm::sim_clock_t& m) {
+    fglcm::sim_ack_t a{};
+    a.participant = health_t::PROC_CONTROLLER;
+    if (m.tick == fg::kRollCallTick) {  // the driver's roll call before the run
+      a.tick = m.tick;
+      bus_.publish(channels::kSimAck, a);
+      return;
+    }
     if (m.utime >= next_due_) {
       act_times.push_back(m.utime);
       act_(*this, m.utime);
       ++k_;
       next_due_ = static_cast<int64_t>(std::llround(k_ * 1e6 / 60.0));
     }
-    fglcm::sim_ack_t a{};
     a.utime = m.utime;
     a.tick = m.tick;
-    a.participant = health_t::PROC_CONTROLLER;
     a.next_due_utime = next_due_;
     bus_.publish(channels::kSimAck, a);
   }

@@ -19,6 +19,14 @@ namespace fg {
 // master stops waiting for it.
 inline constexpr int64_t kLeavingUtime = INT64_MAX;
 
+// The roll call before a run: the master publishes a sim_clock_t with this tick (utime 0) until every
+// participant has answered with a sim_ack_t of the same tick; a participant answers it as it waits for
+// its first tick, with its subscriptions made. The master publishes nothing of the run (the first truth
+// and motor status included) before that: a participant that subscribed after the first truth was
+// published saw its first tick without it, and the whole run shifted by a frame (two lockstep runs of
+// one Fig. 9b seed ended differently).
+inline constexpr int64_t kRollCallTick = INT64_MAX;
+
 struct LockstepMasterOptions {
   std::vector<int8_t> participants;  // health_t::PROC_* that must acknowledge every tick
   double startup_timeout_s = 60.0;   // wall seconds to wait for everyone's first ack
@@ -39,6 +47,9 @@ class LockstepMaster {
   // Publishes tick `tick` at simulated time utime (next_utime: the master's own next tick time) and waits
   // for every live participant's acknowledgement. earliest_due_utime is min(next_utime, acks' next due).
   Result tick(int64_t utime, int64_t tick, int64_t next_utime);
+  // Before the first tick: the roll call (kRollCallTick), until every participant has answered, at most
+  // startup_timeout_s; returns those that did not (dropped, as a silent participant is at a tick).
+  std::vector<int8_t> wait_for_participants();
 
   const std::vector<int8_t>& live() const { return live_; }
   int64_t dropped_total() const { return dropped_total_; }
