@@ -414,6 +414,26 @@ TEST(ModesSim, ATranslationOfAnObjectFarOffCentreAlongTheAxleIsRefused) {
   EXPECT_EQ(run(1.0).drops, 1) << "taken off centre, the truck no longer drops: retune the test";
 }
 
+// A roll swung from 14 mm off the axle leaves the cube hanging about 16 mm below it (as a pushed roll
+// did in scripts/fig9b.sh --seed 6 at 1.5 times the pushes). 3-4's pads meet it there near its top
+// edges: taken for a z step, it slid out of their hold. The step fails before 1-2 let go, both pairs
+// holding.
+TEST(ModesSim, ATakeOfACubeHangingFarBelowTheAxleIsRefused) {
+  auto run = [](double max_depth) {
+    GaitConfig g;
+    g.swing_radius = 0.014;
+    g.take_max_depth = max_depth;
+    return run_sequence("cube", 1, g, {{Mode::kRotX, 90 * kDeg}, {Mode::kTransZ, 0.002}});
+  };
+  const CharacterizeResult r = run(GaitConfig{}.take_max_depth);
+  ASSERT_EQ(r.steps.size(), 2u);
+  EXPECT_TRUE(r.steps[0].ok) << r.steps[0].failure;
+  EXPECT_EQ(r.drops, 0);
+  EXPECT_FALSE(r.steps[1].ok);
+  EXPECT_NE(r.steps[1].failure.find("below the pinch axle"), std::string::npos) << r.steps[1].failure;
+  EXPECT_EQ(run(0.0).drops, 1) << "taken that deep, the cube no longer drops: retune the test";
+}
+
 // A roll that lands off square (here 22 deg: the landing band keeps such landings) leaves the cube
 // hanging tilted about the pinch axle; a yaw from that hang would hand it to 3-4 at the palm limit, where
 // they cannot square it, and they dropped it. The yaw settles first (squaring it) instead.

@@ -523,6 +523,23 @@ void ModelQExecutor::plan_open_pair(bool to_preapproach) {
     // torsion) 3-4 turn it square with their differential, by feedback on the measured tilt.
     plan_square_in_grip(cfg_.square_tol, cfg_.square_gain, true);
   }
+  if (plan_grasp_ == GraspState::kBoth && cfg_.take_max_depth > 0.0) {
+    // 3-4 are about to hold the object alone: not if it hangs so far below the axle that their pads
+    // meet it near its top edges (take_max_depth). The action fails with both pairs holding.
+    Phase check;
+    check.name = "take: depth below the axle";
+    check.tick = [this] {
+      if (!have_pose()) return true;
+      const double depth = axle_z_ - com().z();
+      if (depth > cfg_.take_max_depth) {
+        fail(fmt("the object hangs %.1f mm below the pinch axle (pushed?): 3-4 cannot hold it alone there; stopped, "
+                 "both pairs holding",
+                 1e3 * depth));
+      }
+      return true;
+    };
+    phases_.push_back(std::move(check));
+  }
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
   Phase ph;
   ph.name = "1-2 open";

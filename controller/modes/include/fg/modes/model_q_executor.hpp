@@ -105,6 +105,14 @@ struct GaitConfig {
   // pushed Fig. 9b run (seed 13, 8.8 mm off) stopped that reaches the goal; 9.6 mm went on in a sphere's
   // random sequence.
   double take_max_offset = 0.010;
+  // 1-2 do not let go for 3-4 to hold the object alone when its centre of mass hangs farther than this
+  // (m) below the full pinch axle: 3-4's pads then meet a cube near its top edges. A pushed roll left
+  // the cube 17.8 mm below (scripts/fig9b.sh --seed 6 --torque 0.006 --force 0.75), and the next z
+  // step's take dropped it; rolls from a 14-16 mm swing radius (--gait '{"swing_radius": 0.014}'), at
+  // 14.7 mm 3 of 3 takes held, at 16.1 mm 3 of 3 dropped it. Translations go down to 15 mm
+  // (settle_drop + z_min_below_settle) in 3-4's hold. Tried: 3-4 first lift it, 1-2 pinching at 0.25
+  // or 0.40 A: the cube slid down between 1-2's pads, 5 of 6 dropped. 0 = no check.
+  double take_max_depth = 0.0155;
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
