@@ -785,5 +785,37 @@ TEST(ModesSim, BadInputsMidRunAreCountedAndTheGraspHolds) {
   EXPECT_FALSE(r.rig->sim().dropped());
 }
 
+
+// A roll torque as the swing begins (0.006 N m for 0.3 s, 1.5 times the Fig. 9b push) slides the cube
+// down 1-2's light pinch, and it fell out of it. The swing ends at once for the full re-pinch when the
+// cube hangs lower than the swing can take it (swing_slide_catch): it is held, 18-25 mm low (seeds 1-3,
+// either sign up to 0.009 N m against the swing; 0.009 N m with it still drops it).
+TEST(ModesSim, ASwingPushedDownTheLightPinchIsCaught) {
+  auto run = [](double slide_catch, double torque) {
+    SimRig rig(at_stack_latency(1));
+    GaitConfig g;
+    g.swing_slide_catch = slide_catch;
+    ModelQExecutor ex(rig.object_model(), g);
+    EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
+    bool pushed = false;
+    rig.act(ex, {Mode::kRotX, 90 * kDeg}, 40.0, [&](const TickInfo& t) {
+      if (!pushed && t.result.phase == "roll: swing") {
+        pushed = true;
+        fg::sim::Perturbation p;
+        p.torque = {torque, 0.0, 0.0};
+        p.duration = 0.3;
+        EXPECT_TRUE(rig.sim().perturb(p));
+      }
+    });
+    EXPECT_TRUE(pushed);
+    rig.idle(ex, 0.5);
+    return rig.sim().dropped();
+  };
+  for (const double torque : {0.006, -0.009}) {
+    EXPECT_FALSE(run(GaitConfig{}.swing_slide_catch, torque)) << torque;
+    EXPECT_TRUE(run(0.0, torque)) << torque << ": the push no longer drops the cube from the light pinch: retune the test";
+  }
+}
+
 }  // namespace
 }  // namespace fg::modes

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 936, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 944, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -34,6 +34,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("regrasp_swing_tol", &g->regrasp_swing_tol, "");
   b.add("take_max_offset", &g->take_max_offset, "");
   b.add("take_max_depth", &g->take_max_depth, "");
+  b.add("swing_slide_catch", &g->swing_slide_catch, "");
   b.add("grasp_pair_first", &g->grasp_pair_first, "");
   b.add("can_roll", &g->can_roll, "");
   b.add("can_regrasp", &g->can_regrasp, "");

@@ -996,6 +996,11 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
     ph.max_s = cfg_.swing_timeout_s;
     ph.enter = [reported] { *reported = false; };
     ph.tick = [this, reported] {
+      if (cfg_.swing_slide_catch > 0.0 && have_pose() && axle_light_z_ - com().z() > swing_rho_ + cfg_.swing_slide_catch) {
+        // Lower than the swing can take it: it slides down the light pinch (pushed): the full pinch now.
+        if (trace_) trace(fmt("swing: %.1f mm below the light axle: sliding down the pinch, caught", 1e3 * (axle_light_z_ - com().z())));
+        return true;
+      }
       if (!resting()) return false;
       if (std::abs(com().y()) < cfg_.swing_rest_offset) return true;
       if (trace_ && !*reported) trace(fmt("swing at rest %.1f mm off the axle: waiting", 1e3 * com().y()));

@@ -113,6 +113,12 @@ struct GaitConfig {
   // (settle_drop + z_min_below_settle) in 3-4's hold. Tried: 3-4 first lift it, 1-2 pinching at 0.25
   // or 0.40 A: the cube slid down between 1-2's pads, 5 of 6 dropped. 0 = no check.
   double take_max_depth = 0.0155;
+  // A swing ends at once, for the full re-pinch, when the centre of mass is this much (m) farther below
+  // the light axle than the swing radius: it slides down the light pinch (pushed). A 0.006 N m roll
+  // torque for 0.3 s as the swing began (+, seeds 1-3) and 0.009 N m (-) dropped the cube from the light
+  // pinch 6 of 6 times; caught, 6 of 6 were held, 18-25 mm low (0.009 N m +: still dropped, also at 2-3
+  // mm). --suite acceptance seed 25 is unchanged. 0 = never.
+  double swing_slide_catch = 0.005;
   // Initial grasp: 3-4 first (then the settle hands the object to 1-2), or 1-2 first for objects 3-4
   // cannot hold alone or squeeze off their equator (sphere, duck, bunny), placed at the pinch height.
   bool grasp_pair_first = false;
