@@ -53,6 +53,20 @@ RigConfig at_stack_latency(uint64_t seed, const std::string& object = "cube") {
   return rc;
 }
 
+// An observer that pushes the object once, the first time the executor is in `phase`: a torque about
+// hand x (N m) for 0.3 s, as scripts/fig9b.sh pushes in roll.
+std::function<void(const TickInfo&)> roll_push_in(SimRig& rig, const std::string& phase, double torque, bool* pushed) {
+  *pushed = false;
+  return [&rig, phase, torque, pushed](const TickInfo& t) {
+    if (*pushed || t.result.phase != phase) return;
+    *pushed = true;
+    fg::sim::Perturbation p;
+    p.torque = {torque, 0.0, 0.0};
+    p.duration = 0.3;
+    EXPECT_TRUE(rig.sim().perturb(p));
+  };
+}
+
 // A sequence of steps from the canonical grasp at the stack's pose latency, as mode_characterize
 // --sequence runs it (the same seed gives the same run).
 CharacterizeResult run_sequence(const std::string& object, uint64_t seed, const GaitConfig& gait,
@@ -492,15 +506,8 @@ TEST(ModesSim, AYawDoesNotHandOverACubePushedFarOffSquare) {
     ModelQExecutor ex(rig.object_model(), g);
     EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
     bool pushed = false;
-    const StepResult s = rig.act(ex, {Mode::kRotZ, 90 * kDeg}, 40.0, [&](const TickInfo& t) {
-      if (!pushed && t.result.phase == "yaw: palm to the limit") {
-        pushed = true;
-        fg::sim::Perturbation p;
-        p.torque = {0.005, 0.0, 0.0};
-        p.duration = 0.3;
-        EXPECT_TRUE(rig.sim().perturb(p));
-      }
-    });
+    const StepResult s =
+        rig.act(ex, {Mode::kRotZ, 90 * kDeg}, 40.0, roll_push_in(rig, "yaw: palm to the limit", 0.005, &pushed));
     EXPECT_TRUE(pushed);
     rig.idle(ex, 1.0);
     *dropped = rig.sim().dropped();
@@ -789,7 +796,7 @@ TEST(ModesSim, BadInputsMidRunAreCountedAndTheGraspHolds) {
 // A roll torque as the swing begins (0.006 N m for 0.3 s, 1.5 times the Fig. 9b push) slides the cube
 // down 1-2's light pinch, and it fell out of it. The swing ends at once for the full re-pinch when the
 // cube hangs lower than the swing can take it (swing_slide_catch): it is held, 18-25 mm low (seeds 1-3,
-// either sign up to 0.009 N m against the swing; 0.009 N m with it still drops it).
+// +0.006 and -0.009 N m; +0.009 N m still drops it).
 TEST(ModesSim, ASwingPushedDownTheLightPinchIsCaught) {
   auto run = [](double slide_catch, double torque) {
     SimRig rig(at_stack_latency(1));
@@ -798,15 +805,7 @@ TEST(ModesSim, ASwingPushedDownTheLightPinchIsCaught) {
     ModelQExecutor ex(rig.object_model(), g);
     EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
     bool pushed = false;
-    rig.act(ex, {Mode::kRotX, 90 * kDeg}, 40.0, [&](const TickInfo& t) {
-      if (!pushed && t.result.phase == "roll: swing") {
-        pushed = true;
-        fg::sim::Perturbation p;
-        p.torque = {torque, 0.0, 0.0};
-        p.duration = 0.3;
-        EXPECT_TRUE(rig.sim().perturb(p));
-      }
-    });
+    rig.act(ex, {Mode::kRotX, 90 * kDeg}, 40.0, roll_push_in(rig, "roll: swing", torque, &pushed));
     EXPECT_TRUE(pushed);
     rig.idle(ex, 0.5);
     return rig.sim().dropped();
