@@ -455,6 +455,7 @@ TEST(ModesSim, AYawAfterARollLeftOffSquareSettlesFirst) {
   auto run = [](double max_tilt) {
     GaitConfig g;
     g.yaw_hang_max_tilt = max_tilt;
+    if (max_tilt > 1.0) g.regrasp_max_tilt_taken = 10.0;  // off too: it would catch the take and resettle
     return run_sequence("cube", 6, g, {{Mode::kRotX, 25 * kDeg}, {Mode::kRotZ, -90 * kDeg}});
   };
   const CharacterizeResult r = run(GaitConfig{}.yaw_hang_max_tilt);
@@ -463,7 +464,8 @@ TEST(ModesSim, AYawAfterARollLeftOffSquareSettlesFirst) {
   EXPECT_EQ(r.drops, 0);
   EXPECT_TRUE(r.steps[1].ok) << r.steps[1].failure;
   EXPECT_NEAR(r.steps[1].achieved, -90 * kDeg, 3 * kDeg);
-  // Without the check (any tilt may yaw from the hang), the same yaw drops the cube.
+  // Without the check (any tilt may yaw from the hang) and without the one after 3-4's close at the palm
+  // limit (regrasp_max_tilt_taken), the same yaw drops the cube.
   EXPECT_EQ(run(10.0).drops, 1);
 }
 
@@ -496,13 +498,16 @@ TEST(ModesSim, AYawFromTheHangJudgesTheCubeOffSquareToOneTwo) {
 }
 
 // A roll torque during a yaw stroke swings the cube on 1-2's nearly torsion-free axle, far off square;
-// 3-4 cannot take it so for the regrasp (the take dropped it: scripts/fig9b.sh --seed 19). The yaw then
-// fails before the take with 1-2 still pinching, and the cube stays in the hand (regrasp_max_tilt).
+// 3-4 cannot take it so for the regrasp (the take dropped it: scripts/fig9b.sh --seed 19). Without a
+// resettle (regrasp_tilt_resettles 0) the yaw then fails before the take with 1-2 still pinching, and
+// the cube stays in the hand (regrasp_max_tilt).
 TEST(ModesSim, AYawDoesNotHandOverACubePushedFarOffSquare) {
   auto run = [](double max_tilt, bool* dropped) {
     SimRig rig(at_stack_latency(1));
     GaitConfig g;
     g.regrasp_max_tilt = max_tilt;
+    g.regrasp_tilt_resettles = 0;
+    g.regrasp_max_tilt_taken = 10.0;  // this test is of the check before the take
     ModelQExecutor ex(rig.object_model(), g);
     EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
     bool pushed = false;
@@ -814,6 +819,43 @@ TEST(ModesSim, ASwingPushedDownTheLightPinchIsCaught) {
     EXPECT_FALSE(run(GaitConfig{}.swing_slide_catch, torque)) << torque;
     EXPECT_TRUE(run(0.0, torque)) << torque << ": the push no longer drops the cube from the light pinch: retune the test";
   }
+}
+
+// A roll torque during a yaw stroke (0.005-0.007 N m for 0.3 s, 1.25-1.75 times the Fig. 9b push) swings
+// the cube on 1-2's axle: far off square (the check before the take), or near the next square, which
+// 3-4's close then pushes 25 deg off (the check after it; 1-2 opening then dropped the cube). Either way
+// the stroke is undone, the cube settled square again and the yaw goes on (regrasp_tilt_resettles):
+// seeds 1-3, +0.005, -0.005 and +0.007 N m, all 9 reach 90 deg within 0.4 deg; without, 6 drop.
+TEST(ModesSim, APushedYawSettlesAgainAndGoesOn) {
+  auto run = [](uint64_t seed, double torque, bool recover, bool* dropped) {
+    SimRig rig(at_stack_latency(seed));
+    GaitConfig g;
+    if (!recover) {
+      g.regrasp_tilt_resettles = 0;
+      g.regrasp_max_tilt_taken = 10.0;
+    }
+    ModelQExecutor ex(rig.object_model(), g);
+    EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
+    const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+    bool pushed = false;
+    const StepResult s = rig.act(ex, {Mode::kRotZ, 90 * kDeg}, 40.0, roll_push_in(rig, "yaw: palm to the limit", torque, &pushed));
+    EXPECT_TRUE(pushed);
+    rig.idle(ex, 0.5);
+    *dropped = rig.sim().dropped();
+    return std::make_pair(s, relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0));
+  };
+  // Seed 2, +0.005 N m: near the next square, pushed off it by the close. Seed 1, +0.007: far off square.
+  for (const auto& [seed, torque] : {std::make_pair(uint64_t{2}, 0.005), std::make_pair(uint64_t{1}, 0.007)}) {
+    bool dropped = true;
+    const auto [s, twist] = run(seed, torque, true, &dropped);
+    EXPECT_EQ(s.status, Status::kDone) << seed << ": " << s.failure;
+    EXPECT_FALSE(dropped) << seed;
+    EXPECT_NEAR(twist.z(), 90 * kDeg, 3 * kDeg) << seed;
+    EXPECT_LT(std::hypot(twist.x(), twist.y()), 5 * kDeg) << seed;
+  }
+  bool dropped = false;
+  run(2, 0.005, false, &dropped);
+  EXPECT_TRUE(dropped) << "without the check after the close the push no longer drops the cube: retune the test";
 }
 
 }  // namespace

@@ -104,6 +104,18 @@ void ModelQExecutor::fail(const std::string& why) {
   if (have_motors_) set_palm(motors_.position[kPalm]);
 }
 
+void ModelQExecutor::resettle_or_fail(const std::string& why) {
+  if (job_ != Job::kYaw || yaw_resettles_ >= cfg_.regrasp_tilt_resettles) {
+    fail(why);
+    return;
+  }
+  ++yaw_resettles_;
+  yaw_resettle_ = true;
+  if (trace_) trace(why + ": the stroke undone, settle again (" + std::to_string(yaw_resettles_) + ")");
+  // Called from the running phase's tick, the first of the queue: the phases after it go.
+  if (phases_.size() > 1) phases_.erase(phases_.begin() + 1, phases_.end());
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Interface
 
@@ -198,6 +210,8 @@ void ModelQExecutor::start(Job job, int64_t utime, const PoseEstimate& pose, con
   progress_ = 0.0;
   square_retreats_ = 0;
   floor_stops_at_start_ = floor_stops_;
+  yaw_resettles_ = 0;
+  yaw_resettle_ = false;
   if (have_pose()) {
     checkpoint_q_ = orientation();
     start_com_ = com();
@@ -884,6 +898,21 @@ void ModelQExecutor::plan_yaw_regrasp() {
   // Hand-over to 3-4 at the palm limit; the object slips square on 3-4's pads; the palm comes back to
   // the object's measured yaw residual; 1-2 re-pinch squarely under the object's centre of mass.
   plan_close_fingers(cfg_.finger_regrasp_squeeze);
+  if (object_.yaw_period > 0.0) {
+    Phase taken;
+    taken.name = "yaw: tilt in 3-4's take";
+    taken.tick = [this] {
+      const double mean = tilt_about_pinch_axle();
+      const double newest = have_pose() ? tilt_about_pinch_axle(history_.latest().orientation) : mean;
+      const double t = std::abs(newest) > std::abs(mean) ? newest : mean;
+      if (std::abs(t) > cfg_.regrasp_max_tilt_taken) {
+        resettle_or_fail(fmt("3-4's take left the cube tilted %.1f deg about the pinch axle (pushed?): 1-2 do not let go",
+                             t * 180 / M_PI));
+      }
+      return true;
+    };
+    phases_.push_back(std::move(taken));
+  }
   plan_open_pair();
   plan_wait_rest("yaw: slip to square", 0.15, 1.0);
   // The palm comes back to the object's yaw residual (1-2 pinch squarely); optionally to zero (1-2 then
@@ -1283,6 +1312,13 @@ bool ModelQExecutor::plan_next() {
       return false;
     case Job::kYaw: {
       if (stage_ == 99) return false;
+      if (yaw_resettle_) {
+        // 3-4 let go again if they had taken it; 1-2 turn it back with the palm; the settle squares it.
+        yaw_resettle_ = false;
+        if (grasp_ == GraspState::kBoth) plan_open_fingers(cfg_.finger_open_speed);
+        plan_settle();
+        return true;
+      }
       if (grasp_ != GraspState::kPair || (!settled_ && !yaw_from_hang_ok())) {
         plan_settle();
         return true;
@@ -1322,8 +1358,8 @@ bool ModelQExecutor::plan_next() {
           if (swinging && 1e-6 * static_cast<double>(now_ - phase_start_) < 1.0) return false;
           const double t = std::abs(newest) > std::abs(mean) ? newest : mean;
           if (std::abs(t) > cfg_.regrasp_max_tilt) {
-            fail(fmt("the cube is tilted %.1f deg about the pinch axle (pushed?): 3-4 cannot take it for the regrasp",
-                     t * 180 / M_PI));
+            resettle_or_fail(fmt("the cube is tilted %.1f deg about the pinch axle (pushed?): 3-4 cannot take it for the regrasp",
+                                 t * 180 / M_PI));
           }
           return true;
         };

@@ -96,6 +96,15 @@ struct GaitConfig {
   // at 25-45 deg (scripts/fig9b.sh seeds 17 and 19: 39-42 deg, dropped; seed 20: 21.9 deg, went on).
   double regrasp_max_tilt = 0.44;
   double regrasp_swing_tol = 0.09;       // rad: newest frame this far from the window's mean = swinging
+  // After 3-4's close at the palm limit (where they cannot square it), 1-2 do not let go of a cube tilted
+  // about the pinch axle more than this (rad): the close pushes a pushed cube farther off square. A
+  // 0.005 N m roll torque during the stroke swung the cube 80 deg, 11 deg off the next square, which
+  // passed regrasp_max_tilt; the close pushed it to 25 deg and it fell as 1-2 opened.
+  double regrasp_max_tilt_taken = 0.30;
+  // Either tilt check (regrasp_max_tilt, regrasp_max_tilt_taken) first undoes the stroke and settles
+  // the cube again (3-4 square it in their take with the palm at zero), this many times per yaw action;
+  // then the action fails, the cube held.
+  int regrasp_tilt_resettles = 1;
   // 3-4 do not take an object whose centre of mass is farther than this (m) from the palm axis, for a
   // yaw regrasp (judged at the palm limit), or along 1-2's axle (x), for a translation: the action fails
   // first, 1-2 still pinching. Off centre, 3-4 took it off centre and it pivoted out of the hand: a
@@ -368,6 +377,9 @@ class ModelQExecutor : public ModeExecutor {
   bool accept_motors(const MotorStatus& motors);
   void start(Job job, int64_t utime, const PoseEstimate& pose, const MotorStatus& motors);
   void fail(const std::string& why);
+  // A yaw regrasp's take found the cube pushed far off square: the stroke is undone and the cube
+  // settled again (up to regrasp_tilt_resettles times per action), or the action fails.
+  void resettle_or_fail(const std::string& why);
 
   // Planning of the next phases of the running job; false when the job is complete.
   bool plan_next();
@@ -481,6 +493,8 @@ class ModelQExecutor : public ModeExecutor {
   bool pair_loose_planned_ = false;
   bool loosen_needed_ = false;
   bool settled_ = false;
+  int yaw_resettles_ = 0;      // pushed-cube recoveries of the running yaw (regrasp_tilt_resettles)
+  bool yaw_resettle_ = false;  // the next yaw stage settles first (a recovery)
   double axle_z_ = 0.0;
   double axle_light_z_ = 0.0;
   double repinch_z0_ = 0.0;
