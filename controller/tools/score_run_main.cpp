@@ -101,6 +101,19 @@ int do_main(int argc, char** argv) {
   std::string reason = result.value("reason", std::string("the controller wrote no result (killed or never started)"));
   if (controller_done && !success) {
     reason = s.dropped ? "dropped" : "final error " + std::to_string(s.final_err_deg) + " deg above the limit";
+    if (!s.dropped && s.final_err_deg >= 0 && s.final_err_deg <= success_deg) {
+      // The last goal is fine: name the goal on the way that was passed too far off.
+      const double limit = goals.size() > 1 ? sequence_deg : success_deg;
+      for (size_t i = 0; i < s.goals.size(); ++i) {
+        const auto& g = s.goals[i];
+        if (g.reached && g.err_deg <= limit) continue;
+        char buf[160];
+        std::snprintf(buf, sizeof(buf), "goal %s (%zu of %zu) %s %.1f deg off (limit %.1f deg)", g.label.c_str(), i + 1,
+                      s.goals.size(), g.reached ? "reached" : "not reached,", g.err_deg, limit);
+        reason = buf;
+        break;
+      }
+    }
   }
   j["reason"] = reason;
   j["goals"] = nlohmann::json::array();

@@ -1,5 +1,5 @@
-// Scoring from a synthetic LCM log: tracker error at capture time, goal errors when the controller
-// declares them reached, drops, and the plot/CSV writers.
+// Scoring from a synthetic LCM log: tracker error at capture time, goal errors in the state the
+// controller judged them reached in, drops, and the plot/CSV writers.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -89,6 +89,50 @@ TEST(Scoring, ScoresASyntheticRun) {
   EXPECT_TRUE(controller::plot_trajectory(s, dir + "/trajectory.png", "synthetic"));
   EXPECT_TRUE(controller::write_trajectory_csv(s, dir + "/trajectory.csv"));
   EXPECT_GT(std::filesystem::file_size(dir + "/trajectory.png"), 10000u);
+  std::filesystem::remove_all(dir);
+}
+
+// A goal is judged in the state the controller judged it in: truth at the capture time of its newest
+// estimate (published 50 ms after capture here), not at the decision, which a push can follow by a few
+// frames (scripts/fig9b.sh seeds 19 and 20: 8-9 deg at the decision, 1.5-1.7 deg in the state seen).
+TEST(Scoring, AGoalIsJudgedInTheStateTheControllerSawIt) {
+  const std::string dir = ::testing::TempDir() + "/fg_scoring_seen_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/run.lcmlog";
+  const Eigen::Quaterniond goal_b = cube_face_orientation(1);
+  {
+    lcm::LogFile log(path, "w");
+    ASSERT_TRUE(log.good());
+    // At B from the start; pushed 9 deg off at 5.97 s; the controller says done at 6.0 s.
+    for (int k = 0; k <= 420; ++k) {
+      const int64_t t = k * 16667;
+      const bool pushed = t >= 5970000;
+      const Eigen::Quaterniond truth_r =
+          Eigen::Quaterniond(Eigen::AngleAxisd(pushed ? 9.0 * kDeg : 0.0, Eigen::Vector3d::UnitX())) * goal_b;
+      fglcm::sim_truth_t tr{};
+      tr.utime = t;
+      quat_to_wxyz(truth_r, tr.object_orientation);
+      vec_to(Eigen::Vector3d(0, 0, -0.1), tr.object_position);
+      write(log, channels::kSimTruth, t, tr);
+      fglcm::object_pose_t p{};
+      p.capture_utime = t;
+      p.utime = t + 50000;
+      quat_to_wxyz(truth_r, p.orientation);
+      vec_to(Eigen::Vector3d(0, 0, -0.1), p.position);
+      p.tracking_state = fglcm::object_pose_t::STATE_TRACKING;
+      write(log, channels::kObjectPose, t + 50000, p);
+      fglcm::controller_status_t st{};
+      st.utime = t;
+      st.phase = t < 6000000 ? fglcm::controller_status_t::PHASE_ORIENT : fglcm::controller_status_t::PHASE_DONE;
+      write(log, channels::kControllerStatus, t, st);
+    }
+  }
+  const auto s = controller::score_log(path, {controller::parse_orientation_goal("B")});
+  ASSERT_EQ(s.goals.size(), 1u);
+  EXPECT_TRUE(s.goals[0].reached);
+  EXPECT_NEAR(s.goals[0].reached_t, 6.0, 0.02);
+  EXPECT_LT(s.goals[0].err_deg, 0.1);       // in the state the newest estimate showed
+  EXPECT_NEAR(s.final_err_deg, 9.0, 0.05);  // the end is judged at the end
   std::filesystem::remove_all(dir);
 }
 

@@ -1373,8 +1373,9 @@ bool ModelQExecutor::plan_next() {
           const Eigen::Vector3d c = com();
           const double r = std::hypot(c.x(), c.y());
           if (r > cfg_.take_max_offset) {
-            fail(fmt("the object is %.1f mm off the palm axis (x %.1f, y %.1f mm): 3-4 would take it off centre for the "
-                     "regrasp", 1e3 * r, 1e3 * c.x(), 1e3 * c.y()));
+            resettle_or_fail(fmt("the object is %.1f mm off the palm axis (x %.1f, y %.1f mm): 3-4 would take it off centre "
+                                 "for the regrasp",
+                                 1e3 * r, 1e3 * c.x(), 1e3 * c.y()));
           }
           return true;
         };

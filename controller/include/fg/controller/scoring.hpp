@@ -29,7 +29,8 @@ struct GoalResult {
   std::string label;
   bool reached = false;             // the controller declared it reached
   double reached_t = -1.0;          // s
-  double err_deg = -1.0;            // truth geodesic error to the goal when reached (or at the end), deg
+  double err_deg = -1.0;            // truth geodesic error to the goal when reached (at the capture time of the
+                                    // estimate the controller judged it on; not reached: at the end), deg
 };
 
 struct Score {
