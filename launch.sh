@@ -38,6 +38,7 @@ Running
   --lcm-url URL        LCM bus (default: $LCM_DEFAULT_URL or udpm ttl=0 on this host)
   --duration S         stop after S seconds of wall time (default: until the task ends, 600 s cap)
   --no-build           skip the dependency check and build
+  --trace-modes        log every decision of the mode library in controller.log (debugging)
   -h, --help           this text
 
 Output: <out>/summary.json, <out>/run.lcmlog (replay: lcm-logplayer <out>/run.lcmlog), plots, frames,
@@ -47,7 +48,7 @@ USAGE
 }
 
 object=cube start=A goal=B sequence="" translate="" perturb="" seed=1 clock=real driver=sim port="" hw_config=""
-out="" lcm_url="" duration="" do_build=1 gait=""
+out="" lcm_url="" duration="" do_build=1 gait="" trace_modes=0
 need() { [ $# -ge 2 ] || { echo "launch.sh: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -68,6 +69,7 @@ while [ $# -gt 0 ]; do
     --lcm-url) need "$@"; lcm_url="$2"; shift 2 ;;
     --duration) need "$@"; duration="$2"; shift 2 ;;
     --no-build) do_build=0; shift ;;
+    --trace-modes) trace_modes=1; shift ;;
     *) echo "launch.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -103,6 +105,8 @@ task_args=(--goal "$goal")
 [ -n "$sequence" ] && task_args=(--sequence "$sequence")
 [ -n "$translate" ] && task_args+=(--translate "$translate")
 [ -n "$gait" ] && task_args+=(--gait "$gait")
+ctl_debug=()
+[ "$trace_modes" = 1 ] && ctl_debug=(--trace_modes)
 # A run refused before anything starts is still a result: summary.json says why.
 write_refusal() {  # reason
   esc() { printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g'; }
@@ -243,7 +247,7 @@ fi
 controller_pid=""
 if [ -x "$bin/controller" ]; then
   start_proc controller "$bin/controller" --lcm-url "$lcm_url" --clock "$clock" --object "$object" \
-    --start "$start" "${task_args[@]}" --seed "$seed" --out "$out" "${ctl_rt[@]}"
+    --start "$start" "${task_args[@]}" --seed "$seed" --out "$out" "${ctl_rt[@]}" "${ctl_debug[@]+"${ctl_debug[@]}"}"
   controller_pid="${pids[-1]}"
 else
   missing+=(controller)

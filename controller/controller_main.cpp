@@ -53,6 +53,7 @@ struct Options {
   int rt_priority = 0;  // SCHED_FIFO priority of the control loop with --clock real (0: normal scheduling)
   std::string gait;     // JSON file of gait-parameter overrides (empty: the object's defaults)
   bool check_task = false;  // validate the task (goals, gait, configuration) and exit, touching no bus
+  bool trace_modes = false;  // log the mode library's decisions (debugging: a log write in the ticks that make them)
 };
 
 void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
@@ -179,6 +180,8 @@ int do_main(int argc, char** argv) {
   app.add_option("--gait", o.gait, "JSON file of gait parameters (keys: GaitConfig field names) over the object's");
   app.add_option("--rt_priority", o.rt_priority, "SCHED_FIFO priority with --clock real (needs root; 0 = normal)")
       ->check(CLI::Range(0, 99));
+  app.add_flag("--trace_modes", o.trace_modes,
+               "log every decision of the mode library (phases ended, checks, recoveries) to this log (debugging)");
   app.add_flag("--check-task", o.check_task,
                "check the task (goals, gait, configuration) as the controller would, print it and exit: 0 ok, 2 refused");
   binder.add_to_cli(app);
@@ -209,7 +212,9 @@ int do_main(int argc, char** argv) {
     if (!why.empty()) throw std::invalid_argument("start " + o.start + ": " + why);
     mode_cfg = modes::model_q_config_for(o.object);
     if (!o.gait.empty()) mode_cfg.gait = modes::load_gait_overrides(o.gait, mode_cfg.gait);
-    ctl = std::make_unique<controller::ObjectControl>(cfg, goals, modes::make_model_q_executor(mode_cfg));
+    auto executor = modes::make_model_q_executor(mode_cfg);
+    if (o.trace_modes) executor->set_trace([](const std::string& line) { FG_LOG_INFO("modes: %s", line.c_str()); });
+    ctl = std::make_unique<controller::ObjectControl>(cfg, goals, std::move(executor));
     // A goal the object's gait cannot bring it to from this start (a gait without rolls only yaws it)
     // is refused here rather than by the mode library once the run has begun.
     if (cfg.refuse_unholdable_goals) {

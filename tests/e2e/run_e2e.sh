@@ -2,14 +2,14 @@
 # End to end: the four processes (sim_driver, tracker_sim, planner, controller) as separate processes
 # over a real LCM bus (UDP multicast, ttl=0, a port of this test's own), in lockstep, on a small rotation.
 # Passes if the run's summary.json (scored from simulator truth) says success and the tracker was never
-# more than 10 deg off.
+# more than 10 deg off, and the controller logged the mode library's decisions (--trace-modes).
 set -u
 root="$1"; build="$2"; shift 2
 out=$(mktemp -d)
 port=$((30000 + $$ % 20000))
 export FG_BUILD_DIR="$build"
 "$root/launch.sh" --no-build --clock sim --object cube --start A --goal 0.9848078,0,0,0.1736482 --seed 3 \
-  --duration 240 --out "$out" --lcm-url "udpm://239.255.76.70:$port?ttl=0" "$@"
+  --duration 240 --out "$out" --lcm-url "udpm://239.255.76.70:$port?ttl=0" --trace-modes "$@"
 rc=$?
 echo "--- summary.json"; cat "$out/summary.json" 2>/dev/null || echo "(none)"
 for f in "$out"/*.log; do echo "--- $(basename "$f") (last lines)"; tail -n 15 "$f"; done
@@ -20,5 +20,7 @@ grep -q '"success": true' "$out/summary.json" || { echo "e2e: not a success"; ex
 max_deg=$(grep -o 'max_deg=[0-9.]*' "$out/tracker_sim.log" | tail -n 1 | cut -d= -f2)
 [ -n "$max_deg" ] || { echo "e2e: no tracker score line"; exit 1; }
 awk -v m="$max_deg" 'BEGIN{exit !(m < 10)}' || { echo "e2e: tracker was $max_deg deg off at worst (limit 10)"; exit 1; }
+# --trace-modes: the mode library's decisions are in the controller's log.
+grep -q "modes: .*yaw stage 0" "$out/controller.log" || { echo "e2e: no mode library trace in controller.log"; exit 1; }
 rm -rf "$out"
 echo "e2e: success"

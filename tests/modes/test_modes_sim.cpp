@@ -827,9 +827,10 @@ TEST(ModesSim, ASwingPushedDownTheLightPinchIsCaught) {
 // the stroke is undone, the cube settled square again and the yaw goes on (regrasp_tilt_resettles):
 // seeds 1-3, +0.005, -0.005 and +0.007 N m, all 9 reach 90 deg within 0.4 deg; without, 6 drop.
 TEST(ModesSim, APushedYawSettlesAgainAndGoesOn) {
-  auto run = [](uint64_t seed, double torque, bool recover, bool* dropped) {
+  auto run = [](uint64_t seed, double torque, bool recover, bool* dropped, double min_depth = 0.0) {
     SimRig rig(at_stack_latency(seed));
     GaitConfig g;
+    g.resettle_min_depth = min_depth;
     if (!recover) {
       g.regrasp_tilt_resettles = 0;
       g.regrasp_max_tilt_taken = 10.0;
@@ -856,6 +857,12 @@ TEST(ModesSim, APushedYawSettlesAgainAndGoesOn) {
   bool dropped = false;
   run(2, 0.005, false, &dropped);
   EXPECT_TRUE(dropped) << "without the check after the close the push no longer drops the cube: retune the test";
+  // No resettle of a cube less than resettle_min_depth below the axle (here 10 mm, which every take is):
+  // the action fails, the cube held.
+  const auto [held, twist] = run(2, 0.005, true, &dropped, 0.010);
+  EXPECT_EQ(held.status, Status::kFailed);
+  EXPECT_NE(held.failure.find("1-2 do not let go"), std::string::npos) << held.failure;
+  EXPECT_FALSE(dropped);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 960, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 968, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -34,6 +34,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("regrasp_swing_tol", &g->regrasp_swing_tol, "");
   b.add("regrasp_max_tilt_taken", &g->regrasp_max_tilt_taken, "");
   b.add("regrasp_tilt_resettles", &g->regrasp_tilt_resettles, "");
+  b.add("resettle_min_depth", &g->resettle_min_depth, "");
   b.add("take_max_offset", &g->take_max_offset, "");
   b.add("take_max_depth", &g->take_max_depth, "");
   b.add("swing_slide_catch", &g->swing_slide_catch, "");

@@ -105,7 +105,12 @@ void ModelQExecutor::fail(const std::string& why) {
 }
 
 void ModelQExecutor::resettle_or_fail(const std::string& why) {
-  if (job_ != Job::kYaw || yaw_resettles_ >= cfg_.regrasp_tilt_resettles) {
+  // Not for a cube the push has lifted above the axle (resettle_min_depth).
+  const bool lifted = have_pose() && com().z() > axle_z_ - cfg_.resettle_min_depth;
+  if (job_ != Job::kYaw || yaw_resettles_ >= cfg_.regrasp_tilt_resettles || lifted) {
+    if (job_ == Job::kYaw && lifted && trace_) {
+      trace(fmt("resettle: the cube is %.1f mm above the pinch axle: no", 1e3 * (com().z() - axle_z_)));
+    }
     fail(why);
     return;
   }

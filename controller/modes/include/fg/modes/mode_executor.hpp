@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -90,6 +91,9 @@ class ModeExecutor {
   }
   // What limits that reach beyond what can be held, in words ("" if nothing): said with a refusal.
   virtual std::string reach_limits() const { return ""; }
+  // Each decision of the executor as a line of text (phases ended, checks, recoveries), for a log; by
+  // default none.
+  virtual void set_trace(std::function<void(const std::string&)> /*trace*/) {}
 };
 
 }  // namespace fg::modes

@@ -105,6 +105,12 @@ struct GaitConfig {
   // the cube again (3-4 square it in their take with the palm at zero), this many times per yaw action;
   // then the action fails, the cube held.
   int regrasp_tilt_resettles = 1;
+  // No resettle of a cube whose centre of mass is less than this (m) below the full axle (after a take
+  // it hangs 2-4 mm below): a push had lifted one 2.6 mm above it, and the resettle's lowering dropped it
+  // (scripts/fig9b.sh --seed 7 --torque 0.006 --force 0.75); the action fails, the cube held. (Not a
+  // check on every take: 1.5 times the pushes leave many a cube 2-4 mm above the axle, and taken from
+  // there it went on; such a check stopped 8 of 10 runs.)
+  double resettle_min_depth = 0.0;
   // 3-4 do not take an object whose centre of mass is farther than this (m) from the palm axis, for a
   // yaw regrasp (judged at the palm limit), or along 1-2's axle (x), for a translation: the action fails
   // first, 1-2 still pinching. Off centre, 3-4 took it off centre and it pivoted out of the hand: a
@@ -358,7 +364,7 @@ class ModelQExecutor : public ModeExecutor {
   void begin_handover(int64_t utime, const PoseEstimate& pose, const MotorStatus& motors);
   const std::string& phase() const { return phase_name_; }
   // Optional trace of decisions and phase ends (for tools; never needed for control).
-  void set_trace(std::function<void(const std::string&)> trace) { trace_ = std::move(trace); }
+  void set_trace(std::function<void(const std::string&)> trace) override { trace_ = std::move(trace); }
 
  private:
   struct Phase {
