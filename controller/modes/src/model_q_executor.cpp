@@ -427,6 +427,13 @@ double ModelQExecutor::yaw_residual() const {
   return planar_residual(orientation().toRotationMatrix(), 0, 1, object_.yaw_period);  // about z: x-y plane
 }
 
+double ModelQExecutor::worst_tilt_about_pinch_axle(double* spread) const {
+  const double mean = tilt_about_pinch_axle();
+  const double newest = have_pose() ? tilt_about_pinch_axle(history_.latest().orientation) : mean;
+  if (spread) *spread = std::abs(newest - mean);
+  return std::abs(newest) > std::abs(mean) ? newest : mean;
+}
+
 double ModelQExecutor::tilt_about_pinch_axle() const {
   return have_pose() ? tilt_about_pinch_axle(orientation()) : 0.0;
 }
@@ -907,9 +914,7 @@ void ModelQExecutor::plan_yaw_regrasp() {
     Phase taken;
     taken.name = "yaw: tilt in 3-4's take";
     taken.tick = [this] {
-      const double mean = tilt_about_pinch_axle();
-      const double newest = have_pose() ? tilt_about_pinch_axle(history_.latest().orientation) : mean;
-      const double t = std::abs(newest) > std::abs(mean) ? newest : mean;
+      const double t = worst_tilt_about_pinch_axle();
       if (std::abs(t) > cfg_.regrasp_max_tilt_taken) {
         resettle_or_fail(fmt("3-4's take left the cube tilted %.1f deg about the pinch axle (pushed?): 1-2 do not let go",
                              t * 180 / M_PI));
@@ -1357,11 +1362,10 @@ bool ModelQExecutor::plan_next() {
         check.name = "yaw: tilt before the take";
         check.max_s = 1.5;
         check.tick = [this] {
-          const double mean = tilt_about_pinch_axle();
-          const double newest = have_pose() ? tilt_about_pinch_axle(history_.latest().orientation) : mean;
-          const bool swinging = std::abs(newest - mean) > cfg_.regrasp_swing_tol;
+          double spread = 0.0;
+          const double t = worst_tilt_about_pinch_axle(&spread);
+          const bool swinging = spread > cfg_.regrasp_swing_tol;
           if (swinging && 1e-6 * static_cast<double>(now_ - phase_start_) < 1.0) return false;
-          const double t = std::abs(newest) > std::abs(mean) ? newest : mean;
           if (std::abs(t) > cfg_.regrasp_max_tilt) {
             resettle_or_fail(fmt("the cube is tilted %.1f deg about the pinch axle (pushed?): 3-4 cannot take it for the regrasp",
                                  t * 180 / M_PI));

@@ -428,6 +428,9 @@ class ModelQExecutor : public ModeExecutor {
   double roll_residual() const;                // object tilt about x modulo its period, rad
   double tilt_about_pinch_axle() const;       // the roll residual about 1-2's axle (palm-turned x), rad
   double tilt_about_pinch_axle(const Eigen::Quaterniond& q) const;  // the same for one orientation
+  // The larger of the newest frame's and the window mean's (a swing shows first in the newest);
+  // spread: how far apart they are (swinging).
+  double worst_tilt_about_pinch_axle(double* spread = nullptr) const;
   // A yaw job may start from the hang a roll leaves, without a settle (yaw_from_hanging).
   bool yaw_from_hang_ok() const;
   void checkpoint();                           // accumulate measured progress since the last call
