@@ -126,7 +126,25 @@ TEST(Characterize, JudgesEachAcceptanceCriterionOnItsOwn) {
   good.roll_s_per_90 = 5.5;
   good.randomised_runs = 20;
   good.rho_est = 0.16;
-  good.fig7.push_back(Fig7Record{});
+  // Fig. 7: a yaw hand-over series of the paper's shape (small errors kept, large ones turned toward
+  // square), and roll and pitch kept through the transfer (as the paper's hand; ours squares them).
+  auto fig7 = [](char axis, const std::string& method, double p, double after) {
+    Fig7Record f;
+    f.axis = axis;
+    f.method = method;
+    f.perturbation = p;
+    f.success = true;
+    const int k = axis == 'x' ? 0 : axis == 'y' ? 1 : 2;
+    f.before[k] = p;
+    f.after[k] = after;
+    return f;
+  };
+  for (const double p : {-0.5, -0.4, -0.1, 0.1, 0.4, 0.5}) {
+    good.fig7.push_back(fig7('z', "palm", p, std::abs(p) < 0.2 ? 0.95 * p : std::copysign(0.12, p)));
+  }
+  for (const char axis : {'x', 'y'}) {
+    for (const double p : {-0.2, 0.2}) good.fig7.push_back(fig7(axis, "stand", p, 0.9 * p));
+  }
   for (int i = 0; i < 5; ++i) good.steps.push_back(step("steps", Mode::kRotZ, 90 * kDeg, 90 * kDeg, 1));
   good.steps.push_back(step("steps", Mode::kRotZ, 5 * kDeg, 6 * kDeg));
   good.steps.push_back(step("randomised", Mode::kRotX, 15 * kDeg, 10 * kDeg));
@@ -134,9 +152,10 @@ TEST(Characterize, JudgesEachAcceptanceCriterionOnItsOwn) {
   good.steps.push_back(step("steps", Mode::kRotX, 15 * kDeg, 14 * kDeg));
 
   auto lines = judge_acceptance(good);
-  ASSERT_EQ(lines.size(), 10u);
+  ASSERT_EQ(lines.size(), 11u);
   for (const auto& a : lines) EXPECT_TRUE(a.met) << a.criterion << ": " << a.figure;
-  EXPECT_FALSE(lines.back().of_issue);  // the chained rolls: ours, beside the issue's nine
+  EXPECT_FALSE(lines[9].of_issue);  // the chained rolls and the kept roll and pitch: ours, beside the issue's nine
+  EXPECT_FALSE(lines[10].of_issue);
   EXPECT_NE(lines[4].figure.find("mean |error| 4.00 deg over 2"), std::string::npos) << lines[4].figure;
 
   auto broken = [&](int index, const std::function<void(CharacterizeResult&)>& change) {
@@ -159,8 +178,23 @@ TEST(Characterize, JudgesEachAcceptanceCriterionOnItsOwn) {
   broken(5, [](CharacterizeResult& r) { r.roll_s_per_90 = 6.1; });
   broken(6, [](CharacterizeResult& r) { r.z_neg = 0.004; });
   broken(7, [](CharacterizeResult& r) { r.randomised_drops = 1; });
-  broken(8, [](CharacterizeResult& r) { r.fig7.clear(); });
+  broken(8, [](CharacterizeResult& r) { r.rho_est = 0.0; });
+  broken(8, [](CharacterizeResult& r) {  // large yaw errors kept: not the paper's shape
+    for (auto& f : r.fig7) {
+      if (f.method == "palm") f.after = f.before;
+    }
+  });
+  broken(8, [](CharacterizeResult& r) {  // small ones squared
+    for (auto& f : r.fig7) {
+      if (f.method == "palm" && std::abs(f.perturbation) < 0.2) f.after.z() = 0.0;
+    }
+  });
   broken(9, [](CharacterizeResult& r) { r.steps[8].achieved = 30 * kDeg; });
+  broken(10, [](CharacterizeResult& r) {  // roll and pitch squared, as 3-4's pads do
+    for (auto& f : r.fig7) {
+      if (f.method == "stand") f.after.setZero();
+    }
+  });
 }
 TEST(ModesSim, CanonicalGraspSettlesUnderTheAxle) {
   Trial r;

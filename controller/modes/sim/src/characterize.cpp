@@ -694,14 +694,60 @@ std::vector<AcceptanceLine> judge_acceptance(const CharacterizeResult& r) {
        fmt("y +%.1f / -%.1f mm, z +%.1f / -%.1f mm", r.y_pos * 1e3, r.y_neg * 1e3, r.z_pos * 1e3, r.z_neg * 1e3));
   line("20 randomised runs, no drop", r.randomised_runs >= 20 && r.randomised_drops == 0,
        fmt("%.0f runs, %.0f with a drop", r.randomised_runs, r.randomised_drops));
-  line("the regrasp characterization (Fig. 7) prints rho", !r.fig7.empty() && r.rho_est > 0.0,
-       r.fig7.empty() ? std::string("not run") : fmt("rho_est=%.2f rad", r.rho_est));
+  // Fig. 7's shape, as the paper states it: a yaw hand-over keeps small yaw errors and turns large ones
+  // toward the minimum-energy pose (the palm series: 1-2 -> 3-4 with the palm turned by p).
+  {
+    double kept = 0.0, squared = 0.0;
+    int n_small = 0, n_large = 0;
+    for (const auto& f : r.fig7) {
+      if (f.method != "palm" || !f.success) continue;
+      const double p = std::abs(f.perturbation);
+      if (p > 1e-6 && p <= 0.1 + 1e-9) {
+        kept += std::abs(f.after.z() - f.before.z());
+        ++n_small;
+      } else if (p >= 0.4 - 1e-9) {
+        squared += std::abs(f.before.z()) - std::abs(f.after.z());
+        ++n_large;
+      }
+    }
+    if (n_small > 0) kept /= n_small;
+    if (n_large > 0) squared /= n_large;
+    const bool shape = n_small > 0 && n_large > 0 && kept < 0.03 && squared > 0.15;
+    line("the regrasp characterization (Fig. 7): a yaw hand-over keeps small errors, turns large ones toward "
+         "square; prints rho",
+         shape && r.rho_est > 0.0,
+         r.fig7.empty()            ? std::string("not run")
+         : n_small == 0 || !n_large ? fmt("no yaw hand-over series (the cube's); rho_est=%.2f rad", r.rho_est)
+                                    : fmt("|p| <= 0.1 rad kept within %.3f rad, |p| >= 0.4 rad turned %.2f rad toward "
+                                          "square; rho_est=%.2f rad",
+                                          kept, squared, r.rho_est));
+  }
   {
     int n = 0;
     const double e = small(Mode::kRotX, 15 * kDeg, {"steps"}, &n);
     line("15 deg roll steps chained, 4 each way, land within 7.5 deg on average", n > 0 && e <= 7.5 * kDeg,
          fmt("mean |error| %.2f deg over %.0f steps (a chain crosses 45 deg off a square, where 3-4 cannot take "
              "the cube: controller/modes/README.md)", e / kDeg, n),
+         false);
+  }
+  {
+    // Fig. 7a's roll and pitch: the paper's hand kept most of a start roll through the transfer.
+    double taken = 0.0;
+    int n = 0;
+    for (const auto& f : r.fig7) {
+      if (f.method != "stand" || !f.success || (f.axis != 'x' && f.axis != 'y')) continue;
+      const double p = std::abs(f.perturbation);
+      if (p < 0.05 || p > 0.3 + 1e-9) continue;
+      const int k = f.axis == 'x' ? 0 : 1;
+      taken += std::abs(f.after[k] - f.before[k]) / p;
+      ++n;
+    }
+    if (n > 0) taken /= n;
+    line("roll and pitch mostly kept through the transfer (Fig. 7a, the paper's hand)", n > 0 && taken < 0.5,
+         n > 0 ? fmt("the transfer took out %.0f%% of a 0.1-0.3 rad start roll or pitch on average (3-4's pads square "
+                     "it: controller/modes/README.md)",
+                     100.0 * taken)
+               : std::string("no roll or pitch series"),
          false);
   }
   return out;

@@ -134,7 +134,9 @@ struct AcceptanceLine {
 };
 // The criteria in its order, then the stricter figures. Small steps: the 5 deg yaw over every
 // such step; the 15 deg roll over the randomised runs' single steps (from a square and back to it);
-// the steps suite's four chained 15 deg rolls each way are the stricter figure.
+// the steps suite's four chained 15 deg rolls each way are a stricter figure. Fig. 7: the yaw hand-over
+// series keeps small errors and turns large ones toward square (the paper's words); that roll and pitch
+// are kept through a transfer, as the paper's hand kept them, is the other stricter figure.
 std::vector<AcceptanceLine> judge_acceptance(const CharacterizeResult& r);
 const char* mode_name(Mode m);
 
