@@ -1322,14 +1322,12 @@ bool ModelQExecutor::plan_next() {
       return false;
     case Job::kYaw: {
       if (stage_ == 99) return false;
-      if (yaw_resettle_) {
-        // 3-4 let go again if they had taken it; 1-2 turn it back with the palm; the settle squares it.
-        yaw_resettle_ = false;
-        if (grasp_ == GraspState::kBoth) plan_open_fingers(cfg_.finger_open_speed);
-        plan_settle();
-        return true;
-      }
-      if (grasp_ != GraspState::kPair || (!settled_ && !yaw_from_hang_ok())) {
+      const bool resettle = yaw_resettle_;
+      yaw_resettle_ = false;
+      if (resettle || grasp_ != GraspState::kPair || (!settled_ && !yaw_from_hang_ok())) {
+        // A resettle (resettle_or_fail): 3-4 let go again if they had taken it, 1-2 turn the cube back
+        // with the palm, and the settle's take squares it.
+        if (resettle && grasp_ == GraspState::kBoth) plan_open_fingers(cfg_.finger_open_speed);
         plan_settle();
         return true;
       }
