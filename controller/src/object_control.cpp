@@ -82,9 +82,25 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
         "ObjectControl: no_progress_actions must be >= 0, progress_deg in [0, 45] and progress_mm in [0, 10]");
   if (cfg_.refuse_unholdable_goals) {
     const std::string why = first_far_goal(
-        [this](const Eigen::Quaterniond& g, Eigen::Quaterniond* near) { return exec_->hold_distance(g, near); },
+        [this](const Goal& g, Eigen::Quaterniond* near) { return exec_->hold_distance(g.orientation, near); },
         "cannot be held: the nearest orientation the modes leave the object held in");
     if (!why.empty()) throw std::invalid_argument(why);
+    // Translated once its orientation is reached, and not re-oriented after (Alg. 3): the translation
+    // must keep that orientation.
+    const std::string lost = first_far_goal(
+        [this](const Goal& g, Eigen::Quaterniond* near) {
+          const bool translated = g.position || (g.offset && std::hypot(g.offset->y(), g.offset->z()) * 1e3 > cfg_.tau_t_mm);
+          if (!translated) {
+            *near = g.orientation;
+            return 0.0;
+          }
+          return exec_->translate_hold_distance(g.orientation, near);
+        },
+        "has a translation, which loses its orientation: the nearest orientation a translation leaves the object in");
+    if (!lost.empty()) {
+      const std::string limits = exec_->translate_hold_limits();
+      throw std::invalid_argument(limits.empty() ? lost : lost + "; " + limits);
+    }
   }
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
   sigma_rx_ = std::clamp(cfg_.sigma_rx_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
@@ -94,20 +110,17 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
 
 std::string ObjectControl::unreachable_goal(const Eigen::Quaterniond& start) const {
   const std::string why = first_far_goal(
-      [this, &start](const Eigen::Quaterniond& g, Eigen::Quaterniond* near) {
-        return exec_->reach_distance(start, g, near);
-      },
+      [this, &start](const Goal& g, Eigen::Quaterniond* near) { return exec_->reach_distance(start, g.orientation, near); },
       "is out of reach from the start: the nearest orientation the object's modes bring it to");
   const std::string limits = why.empty() ? "" : exec_->reach_limits();
   return limits.empty() ? why : why + "; " + limits;
 }
 
 std::string ObjectControl::first_far_goal(
-    const std::function<double(const Eigen::Quaterniond&, Eigen::Quaterniond*)>& distance_to,
-    const char* what) const {
+    const std::function<double(const Goal&, Eigen::Quaterniond*)>& distance_to, const char* what) const {
   for (size_t i = 0; i < goals_.size(); ++i) {
-    Eigen::Quaterniond near;
-    const double d = distance_to(goals_[i].orientation, &near);
+    Eigen::Quaterniond near = goals_[i].orientation;
+    const double d = distance_to(goals_[i], &near);
     if (!(d <= cfg_.tau_r_deg * kDeg)) {
       char buf[512];
       std::snprintf(buf, sizeof buf, "goal %zu (%s) %s is %.1f deg from it (goal threshold %.1f deg): %.5f,%.5f,%.5f,%.5f",
@@ -554,7 +567,15 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
   }
   // Goal reached.
   ++goals_reached_;
-  out->events.push_back(fmt("goal reached: %.1f deg", err_r / kDeg) + " (" + goal.label + ")");
+  if (err_r > cfg_.tau_r_deg * kDeg) {
+    // Alg. 3 translates last and does not re-orient: say so rather than claim the orientation too.
+    out->events.push_back(fmt("goal reached in position; the translation left the orientation %.1f deg off "
+                              "(above the %.1f deg threshold; Alg. 3 does not re-orient after it)",
+                              err_r / kDeg, cfg_.tau_r_deg) +
+                          " (" + goal.label + ")");
+  } else {
+    out->events.push_back(fmt("goal reached: %.1f deg", err_r / kDeg) + " (" + goal.label + ")");
+  }
   if (goal_index_ + 1 < goals_.size()) {
     ++goal_index_;
     begin_goal(out);

@@ -59,6 +59,7 @@ class FakeExecutor : public modes::ModeExecutor {
       w_->t.y() += drift_;
     } else if (action_.mode == modes::Mode::kTransY) {
       w_->t.y() += trans_eff * action_.magnitude;
+      w_->r = Eigen::Quaterniond(rot_x(trans_tilt_per_m * action_.magnitude)) * w_->r;
     } else if (action_.mode == modes::Mode::kTransZ) {
       w_->t.z() += trans_eff * action_.magnitude;
     }
@@ -69,6 +70,7 @@ class FakeExecutor : public modes::ModeExecutor {
   int64_t regrasps() const override { return regrasps_; }
   int actions_ = 0;
   double trans_eff = 0.9;           // fraction of a translation achieved
+  double trans_tilt_per_m = 0.0;    // roll (rad) a y translation gives the object, per metre
   std::vector<int64_t> step_times;  // the utime of every step() call
   std::vector<int> step_action;     // and the action it stepped (0: the grasp)
   bool acting() const { return action_.mode != modes::Mode::kNone && ticks_left_ > 1; }
@@ -222,6 +224,33 @@ TEST(ObjectControl, TranslatesByAnOffsetFromWhereTheGraspLeftTheObject) {
   bool resolved = false;
   for (const auto& e : h.events) resolved = resolved || e.find("translation goal: y -18.0 z 0.0 mm") != std::string::npos;
   EXPECT_TRUE(resolved) << h.log();
+}
+
+// Alg. 3 translates last and does not re-orient: a translation that tilts the object past tau_r still
+// ends the goal, and the controller says the orientation was left off rather than claim it reached.
+TEST(ObjectControl, SaysWhenTheTranslationLeftTheOrientationOff) {
+  auto goal = controller::parse_orientation_goal("B");
+  goal.offset = controller::parse_translation("0,-0.018,0");
+  controller::ControlConfig cfg;
+  cfg.recovery_tau_mm = 30.0;
+  Harness h({goal}, cfg);
+  h.exec->trans_tilt_per_m = 8.0 * kDeg / 0.018;  // the simulated Model Q's ~0.45 deg per mm
+  ASSERT_TRUE(h.run(40000)) << h.log();
+  const double off = h.world.r.angularDistance(goal.orientation) / kDeg;
+  EXPECT_GT(off, cfg.tau_r_deg) << h.log();
+  bool said = false, claimed = false;
+  for (const auto& e : h.events) {
+    said = said || e.find("the translation left the orientation") != std::string::npos;
+    claimed = claimed || e.rfind("goal reached: ", 0) == 0;
+  }
+  EXPECT_TRUE(said) << h.log();
+  EXPECT_FALSE(claimed) << h.log();
+  // Untilted, the same task claims the orientation as before.
+  Harness flat({goal}, cfg);
+  ASSERT_TRUE(flat.run(40000)) << flat.log();
+  bool reached = false;
+  for (const auto& e : flat.events) reached = reached || e.rfind("goal reached: ", 0) == 0;
+  EXPECT_TRUE(reached) << flat.log();
 }
 
 TEST(ObjectControl, RunsAFaceSequence) {
@@ -477,6 +506,42 @@ TEST(ObjectControl, RefusesAGoalTheCubeCannotBeHeldIn) {
   // An object with no faces to square can be held at any orientation.
   EXPECT_NO_THROW(controller::ObjectControl({}, {controller::parse_orientation_goal(odd)},
                                             modes::make_model_q_executor(modes::model_q_config_for("sphere"))));
+}
+
+// A translation ends with the cube in 3-4's hold, square to their pads (the palm turned back first), so
+// a goal with one must be square to the hand: a 30 deg yawed face is refused with a translation, named
+// with the nearest square orientation, and accepted without one (or with one within tau_t); a face
+// with one, the sphere (no square), and any goal with refuse_unholdable_goals off are accepted.
+TEST(ObjectControl, RefusesAGoalWhoseTranslationWouldLoseItsOrientation) {
+  const Eigen::Quaterniond yawed =
+      Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ())) * cube_face_orientation(1);
+  auto make = [](const std::string& object, const Eigen::Quaterniond& q, const char* translate,
+                 const controller::ControlConfig& cfg = {}) {
+    controller::Goal g;
+    g.orientation = q;
+    g.label = "g";
+    if (translate) g.offset = controller::parse_translation(translate);
+    return controller::ObjectControl(cfg, {g}, modes::make_model_q_executor(modes::model_q_config_for(object)));
+  };
+  try {
+    make("cube", yawed, "0,-0.018,0");
+    ADD_FAILURE() << "no refusal";
+  } catch (const std::invalid_argument& e) {
+    const std::string why = e.what();
+    EXPECT_NE(why.find("goal 1 (g) has a translation, which loses its orientation"), std::string::npos) << why;
+    EXPECT_NE(why.find("30.0 deg from it"), std::string::npos) << why;
+    EXPECT_NE(why.find("square to the hand"), std::string::npos) << why;
+  }
+  EXPECT_THROW(make("cube", yawed, "0,0,0.004"), std::invalid_argument);  // z too
+  EXPECT_NO_THROW(make("cube", yawed, nullptr));
+  EXPECT_NO_THROW(make("cube", yawed, "0,0.001,0.001"));  // within tau_t: no translation is made
+  EXPECT_NO_THROW(make("cube", cube_face_orientation(1), "0,-0.018,0"));
+  const Eigen::Quaterniond squared = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())) * cube_face_orientation(3);
+  EXPECT_NO_THROW(make("cube", squared, "0,0.01,0"));
+  EXPECT_NO_THROW(make("sphere", yawed, "0,-0.018,0"));
+  controller::ControlConfig off;
+  off.refuse_unholdable_goals = false;
+  EXPECT_NO_THROW(make("cube", yawed, "0,-0.018,0", off));
 }
 
 // The truck's gait has no rolls and no yaw regrasps: from its start it reaches only yaws within the

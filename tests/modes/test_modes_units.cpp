@@ -137,6 +137,34 @@ TEST(Angles, CubeHoldDistance) {
   EXPECT_EQ(ModelQExecutor(object_model_for("sphere"), gait_for("sphere")).hold_distance(odd), 0.0);
 }
 
+// The orientations a translation leaves a cube in: the 24 square ones. Every product of quarter turns
+// is one; a yaw or a roll off square is its own distance from the set (up to 45 deg); the nearest of an
+// odd orientation is square and about that far. The executor uses it for the cube only.
+TEST(Angles, CubeSquareDistanceIsTheAngleToTheNearestSquareOrientation) {
+  constexpr double kDeg = M_PI / 180.0;
+  using Eigen::Quaterniond;
+  auto rx = [](double a) { return Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX())); };
+  auto ry = [](double a) { return Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY())); };
+  auto rz = [](double a) { return Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())); };
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b)
+      for (int c = 0; c < 4; ++c)
+        EXPECT_NEAR(cube_square_distance(rz(c * M_PI / 2) * ry(b * M_PI / 2) * rx(a * M_PI / 2)), 0.0, 1e-6)
+            << a << b << c;
+  EXPECT_NEAR(cube_square_distance(rz(30 * kDeg) * rx(M_PI / 2)), 30 * kDeg, 1e-9);
+  EXPECT_NEAR(cube_square_distance(rz(-60 * kDeg)), 30 * kDeg, 1e-9);
+  EXPECT_NEAR(cube_square_distance(rx(44 * kDeg)), 44 * kDeg, 1e-9);
+  const Quaterniond odd = rz(20 * kDeg) * rx(25 * kDeg) * ry(35 * kDeg);
+  Quaterniond near;
+  const double d = cube_square_distance(odd, &near);
+  EXPECT_NEAR(cube_square_distance(near), 0.0, 1e-9);
+  EXPECT_NEAR(near.angularDistance(odd), d, 1e-9);
+  EXPECT_GT(d, 20 * kDeg);
+  EXPECT_NEAR(ModelQExecutor(object_model_for("cube")).translate_hold_distance(odd), d, 1e-12);
+  EXPECT_EQ(ModelQExecutor(object_model_for("sphere"), gait_for("sphere")).translate_hold_distance(odd), 0.0);
+  EXPECT_FALSE(ModelQExecutor(object_model_for("cube")).translate_hold_limits().empty());
+}
+
 TEST(Angles, TwistAndWrap) {
   const Eigen::Quaterniond rz(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
   const Eigen::Quaterniond rx(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitX()));

@@ -396,6 +396,42 @@ double cube_hold_distance(const Eigen::Quaterniond& orientation, double roll_ban
   return best;
 }
 
+double cube_square_distance(const Eigen::Quaterniond& orientation, Eigen::Quaterniond* nearest) {
+  const Eigen::Quaterniond R = orientation.normalized();
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Quaterniond best_near = R;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const auto& pm : perms) {
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+      for (int i = 0; i < 3; ++i) S(pm[i], i) = (signs >> i) & 1 ? -1.0 : 1.0;
+      if (S.determinant() < 0.0) continue;
+      // The square orientation N with N S = I: each body axis along a hand axis.
+      const Eigen::Quaterniond N(Eigen::Matrix3d(S.transpose()));
+      const double d = R.angularDistance(N);
+      if (d < best) {
+        best = d;
+        best_near = N;
+      }
+    }
+  }
+  if (nearest) *nearest = best_near.normalized();
+  return best;
+}
+
+double ModelQExecutor::translate_hold_distance(const Eigen::Quaterniond& orientation,
+                                               Eigen::Quaterniond* nearest) const {
+  if (object_.yaw_period <= 0.0) return ModeExecutor::translate_hold_distance(orientation, nearest);
+  return cube_square_distance(orientation, nearest);
+}
+
+std::string ModelQExecutor::translate_hold_limits() const {
+  if (object_.yaw_period <= 0.0) return "";
+  return "a y or z step ends with the " + object_.name +
+         " in 3-4's hold, the palm at zero and the object square to their pads, so a goal with a translation "
+         "must be square to the hand (a face down, yawed a multiple of 90 deg)";
+}
+
 double ModelQExecutor::hold_distance(const Eigen::Quaterniond& orientation, Eigen::Quaterniond* nearest) const {
   if (object_.yaw_period <= 0.0) return ModeExecutor::hold_distance(orientation, nearest);
   return cube_hold_distance(orientation, cfg_.goal_roll_band, nearest);

@@ -94,7 +94,10 @@ struct ControlConfig {
   // (ModeExecutor::hold_distance: for the cube, a square orientation at any yaw, or rolled about 1-2's
   // axle at most the gait's goal_roll_band from one) is refused when the controller is made, before
   // anything moves. Off, such a goal is tried: of 10 random goals (seeds 1001-1010), none was reached
-  // and 6 ended with the cube dropped.
+  // and 6 ended with the cube dropped. A goal with a translation must also be one a translation keeps
+  // (ModeExecutor::translate_hold_distance: for the cube, square to the hand, yaw a multiple of 90 deg):
+  // translated last (Alg. 3), 17 random goals yawed 5-44 deg off square, each with a random translation,
+  // ended 3.7-50 deg off (lockstep, through the stack), 13 of them more than 6.9 deg.
   bool refuse_unholdable_goals = true;
 };
 
@@ -172,9 +175,9 @@ class ObjectControl {
   void on_action_done(const Estimate& before, const Estimate& after, TickOutput* out);
   double& sigma_for(modes::Mode m);
   double distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) const;
-  // The first goal farther than tau_r from the nearest orientation distance_to gives (rad, and that
+  // The first goal farther than tau_r from the nearest orientation distance_to gives it (rad, and that
   // orientation), as "goal N (LABEL) WHAT is D deg from it ...", or "".
-  std::string first_far_goal(const std::function<double(const Eigen::Quaterniond&, Eigen::Quaterniond*)>& distance_to,
+  std::string first_far_goal(const std::function<double(const Goal&, Eigen::Quaterniond*)>& distance_to,
                              const char* what) const;
   // Where t is from T_center in y and z (x is not controlled: the Model Q cannot translate along it).
   Eigen::Vector3d off_centre(const Eigen::Vector3d& t) const;

@@ -91,6 +91,17 @@ class ModeExecutor {
   }
   // What limits that reach beyond what can be held, in words ("" if nothing): said with a refusal.
   virtual std::string reach_limits() const { return ""; }
+  // How far (rad) an orientation is from the nearest one a translation leaves the object in, and that
+  // orientation; 0 (and the orientation itself) where a translation keeps any. A goal with a translation
+  // is reached first in orientation, then translated (the paper's Alg. 3, which does not re-orient
+  // after it), so the controller refuses such a goal farther than its goal threshold.
+  virtual double translate_hold_distance(const Eigen::Quaterniond& orientation,
+                                         Eigen::Quaterniond* nearest = nullptr) const {
+    if (nearest) *nearest = orientation;
+    return 0.0;
+  }
+  // Why a translation ends in those orientations, in words ("" if it keeps any): said with a refusal.
+  virtual std::string translate_hold_limits() const { return ""; }
   // Each decision of the executor as a line of text (phases ended, checks, recoveries), for a log; by
   // default none.
   virtual void set_trace(std::function<void(const std::string&)> /*trace*/) {}

@@ -322,6 +322,9 @@ struct InputRejects {
 // (sqrt(pitch^2 + excess^2): the geodesic distance to the set for small values), and the nearest
 // member if asked.
 double cube_hold_distance(const Eigen::Quaterniond& orientation, double roll_band, Eigen::Quaterniond* nearest = nullptr);
+// The distance (rad) of R from the cube's 24 square orientations (every face along a hand axis: no
+// yaw, roll or pitch off square), and the nearest one if asked.
+double cube_square_distance(const Eigen::Quaterniond& orientation, Eigen::Quaterniond* nearest = nullptr);
 
 enum class GraspState { kOpen, kPair, kFingers, kBoth };
 const char* to_string(GraspState g);
@@ -343,6 +346,12 @@ class ModelQExecutor : public ModeExecutor {
   double reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
                         Eigen::Quaterniond* nearest = nullptr) const override;
   std::string reach_limits() const override;
+  // For a cube: cube_square_distance. A y or z step ends in 3-4's hold with the palm at zero (turned
+  // back first, 1-2 pinching, when it is turned: palm_back_before_take), the cube slipped square to
+  // their pads; whatever yaw the palm gave it is gone. Else 0.
+  double translate_hold_distance(const Eigen::Quaterniond& orientation,
+                                 Eigen::Quaterniond* nearest = nullptr) const override;
+  std::string translate_hold_limits() const override;
 
   // Extensions beyond the lead's interface (used by tools and tests).
   bool busy() const { return busy_; }
