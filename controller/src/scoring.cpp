@@ -115,6 +115,10 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
 
   size_t pose_i = 0;
   std::optional<Eigen::Vector3d> grasp_t;
+  // The task ends when the controller first reports it done or stopped. The simulator runs on until the
+  // launcher stops it, and pushes scheduled past the end still come (a random goal reached in 20 s with
+  // pushes every 4 s until 33 s was scored 44 deg off, the last one after the end).
+  const TruthAt* end_truth = nullptr;
   int prev_goal = 0;
   int8_t prev_phase = -1;
   for (const auto& st : status) {
@@ -154,10 +158,14 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
         gr.err_deg = seen->r.angularDistance(goals[static_cast<size_t>(gi)].orientation) * kRad2Deg;
       }
     }
+    const bool finished = st.phase == fglcm::controller_status_t::PHASE_DONE ||
+                          st.phase == fglcm::controller_status_t::PHASE_STOPPED;
+    if (finished && end_truth == nullptr) end_truth = tr;
     prev_goal = st.goal_index;
     prev_phase = st.phase;
   }
-  const TruthAt& end = truth.back();
+  // A run cut off before its end (a crash, the launcher's time limit) is judged at its last truth.
+  const TruthAt& end = end_truth != nullptr ? *end_truth : truth.back();
   if (!goals.empty()) {
     s.final_err_deg = end.r.angularDistance(goals.back().orientation) * kRad2Deg;
     for (size_t i = 0; i < goals.size(); ++i) {

@@ -136,6 +136,56 @@ TEST(Scoring, AGoalIsJudgedInTheStateTheControllerSawIt) {
   std::filesystem::remove_all(dir);
 }
 
+// The end is judged where the task ended, when the controller first reports done or stopped: the
+// simulator runs on until the launcher stops it, and a push scheduled past the end still comes. A run
+// cut off before its end is judged at its last truth.
+TEST(Scoring, TheEndIsJudgedWhereTheTaskEnded) {
+  const std::string dir = ::testing::TempDir() + "/fg_scoring_end_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const Eigen::Quaterniond goal_b = cube_face_orientation(1);
+  // At B, 1 deg off, from the start; the phase from 6 s on is `end_phase` (or ORIENT throughout); a push
+  // at 6.5 s turns it 40 deg and moves it 10 mm.
+  auto run = [&](int8_t end_phase, bool ends) {
+    const std::string path = dir + "/run" + std::to_string(end_phase) + (ends ? "e" : "") + ".lcmlog";
+    {
+      lcm::LogFile log(path, "w");
+      for (int k = 0; k <= 480; ++k) {
+        const int64_t t = k * 16667;
+        const bool pushed = t >= 6500000;
+        const Eigen::Quaterniond truth_r =
+            Eigen::Quaterniond(Eigen::AngleAxisd((pushed ? 41.0 : 1.0) * kDeg, Eigen::Vector3d::UnitX())) * goal_b;
+        fglcm::sim_truth_t tr{};
+        tr.utime = t;
+        quat_to_wxyz(truth_r, tr.object_orientation);
+        vec_to(Eigen::Vector3d(0, pushed ? 0.01 : 0.0, -0.1), tr.object_position);
+        write(log, channels::kSimTruth, t, tr);
+        fglcm::object_pose_t p{};
+        p.capture_utime = t;
+        p.utime = t + 30000;
+        quat_to_wxyz(truth_r, p.orientation);
+        vec_to(Eigen::Vector3d(0, pushed ? 0.01 : 0.0, -0.1), p.position);
+        p.tracking_state = fglcm::object_pose_t::STATE_TRACKING;
+        write(log, channels::kObjectPose, t + 30000, p);
+        fglcm::controller_status_t st{};
+        st.utime = t;
+        st.phase = k < 30 ? fglcm::controller_status_t::PHASE_GRASPING : fglcm::controller_status_t::PHASE_ORIENT;
+        if (ends && t >= 6000000) st.phase = end_phase;
+        write(log, channels::kControllerStatus, t, st);
+      }
+    }
+    return controller::score_log(path, {controller::parse_orientation_goal("B")});
+  };
+  const auto done = run(fglcm::controller_status_t::PHASE_DONE, true);
+  EXPECT_NEAR(done.final_err_deg, 1.0, 0.05);
+  EXPECT_LT(done.final_pos_err_mm, 0.1);
+  const auto stopped = run(fglcm::controller_status_t::PHASE_STOPPED, true);
+  EXPECT_NEAR(stopped.final_err_deg, 1.0, 0.05);
+  const auto cut_off = run(fglcm::controller_status_t::PHASE_ORIENT, false);
+  EXPECT_NEAR(cut_off.final_err_deg, 41.0, 0.05);
+  EXPECT_NEAR(cut_off.final_pos_err_mm, 10.0, 0.05);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Scoring, AMissingLogIsAClearError) {
   EXPECT_THROW(controller::score_log("/nonexistent/run.lcmlog", {controller::parse_orientation_goal("B")}),
                std::runtime_error);

@@ -36,7 +36,7 @@ struct GoalResult {
 struct Score {
   std::vector<TrajectorySample> samples;  // at the controller's rate
   std::vector<GoalResult> goals;
-  double final_err_deg = -1.0;      // truth error to the last goal at the end, deg
+  double final_err_deg = -1.0;      // truth error to the last goal where the task ended (done or stopped), deg
   double final_pos_err_mm = -1.0;   // to the position goal if any, else drift from the grasp position, mm
   double tracker_err_deg = -1.0;    // median estimate-vs-truth angle (at capture time), deg
   double tracker_err_mm = -1.0;     // median estimate-vs-truth distance, mm
