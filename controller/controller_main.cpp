@@ -67,6 +67,7 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("lambda", &c.lambda, "sigma_R update interpolant, 0..1");
   b.add("min_action_deg", &c.min_action_deg, "plan rotations below this are skipped, deg");
   b.add("degenerate_theta_deg", &c.degenerate_theta_deg, "merge the yaws of a plan this near theta 0 or pi, deg");
+  b.add("reorder_tol_deg", &c.reorder_tol_deg, "roll first when skipping the plan's first yaw moves its end by at most this, deg");
   b.add("tau_r_deg", &c.tau_r_deg, "goal orientation threshold, deg");
   b.add("paper_distance", &c.paper_distance, "use the paper's dist_R for the goal test (default geodesic)");
   b.add("tau_t_mm", &c.tau_t_mm, "goal position threshold, mm");

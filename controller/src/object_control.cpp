@@ -71,6 +71,8 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     throw std::invalid_argument("ObjectControl: configuration out of range");
   if (cfg_.degenerate_theta_deg < 0 || cfg_.degenerate_theta_deg > 30)
     throw std::invalid_argument("ObjectControl: degenerate_theta_deg must be in [0, 30]");
+  if (!(cfg_.reorder_tol_deg >= 0 && cfg_.reorder_tol_deg <= cfg_.tau_r_deg))
+    throw std::invalid_argument("ObjectControl: reorder_tol_deg must be in [0, tau_r_deg]");
   if (cfg_.min_action_deg < 0 || cfg_.min_action_deg > cfg_.tau_r_deg)
     throw std::invalid_argument("ObjectControl: min_action_deg must be in [0, tau_r_deg]");
   if (!(cfg_.pose_stale_ms > 0) || !(cfg_.status_stale_ms > 0) || !(cfg_.stale_hold_ms >= 0) ||
@@ -100,6 +102,13 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     if (!lost.empty()) {
       const std::string limits = exec_->translate_hold_limits();
       throw std::invalid_argument(limits.empty() ? lost : lost + "; " + limits);
+    }
+    if (!exec_->has_mode(modes::Mode::kTransY) && !exec_->has_mode(modes::Mode::kTransZ)) {
+      for (size_t i = 0; i < goals_.size(); ++i) {
+        if (goals_[i].position || goals_[i].offset)
+          throw std::invalid_argument("goal " + std::to_string(i + 1) + " (" + goals_[i].label +
+                                      ") has a translation, and the object's gait has no translations");
+      }
     }
   }
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
@@ -330,12 +339,12 @@ void ObjectControl::begin_goal(TickOutput* out) {
 }
 
 void ObjectControl::request_plan(const Estimate& est, bool translation, const Eigen::Vector3d& target,
-                                 TickOutput* out) {
+                                 TickOutput* out, const Eigen::Quaterniond* aim) {
   fglcm::plan_request_t r{};
   r.utime = 0;  // stamped by the process
   r.request_id = ++request_id_;
   quat_to_wxyz(est.r, r.start_orientation);
-  quat_to_wxyz(goals_[goal_index_].orientation, r.goal_orientation);
+  quat_to_wxyz(aim ? *aim : goals_[goal_index_].orientation, r.goal_orientation);
   vec_to(est.t, r.start_position);
   vec_to(target, r.goal_position);
   r.rho = cfg_.rho;
@@ -345,6 +354,12 @@ void ObjectControl::request_plan(const Estimate& est, bool translation, const Ei
   out->plan_request = r;
   ++plans_requested_;
   step_ = Step::kAwaitPlan;
+}
+
+double ObjectControl::reorder_error(double psi, double theta) {
+  const Eigen::Quaterniond x(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond z(Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()));
+  return (x * z).angularDistance(z * x);
 }
 
 void ObjectControl::on_plan(const fglcm::plan_t& plan, const Estimate& est, const TickInput& in, TickOutput* out) {
@@ -383,6 +398,13 @@ void ObjectControl::on_plan(const fglcm::plan_t& plan, const Estimate& est, cons
   } else if (want_rotation && M_PI - std::fabs(plan.theta) < degenerate) {
     actions.emplace_back(PT::MODE_ROT_X, plan.theta);
     actions.emplace_back(PT::MODE_ROT_Z, std::remainder(plan.phi - plan.psi, 2.0 * M_PI));
+  } else if (want_rotation && reorder_error(plan.psi, plan.theta) <= cfg_.reorder_tol_deg * kDeg) {
+    // A first yaw that only lines a small roll's axis up with hand x: Rz(phi) Rx(theta) Rz(psi) is within
+    // the tolerance of Rz(phi + psi) Rx(theta), so the roll goes first and the yaws merge after it. Taken
+    // first, that yaw's sign followed the estimate's noise (a 3.6 deg roll's axis moves several degrees
+    // with 0.3 deg of noise): each replan asked a new small yaw of either sign, and the roll never came.
+    actions.emplace_back(PT::MODE_ROT_X, plan.theta);
+    actions.emplace_back(PT::MODE_ROT_Z, std::remainder(plan.psi + plan.phi, 2.0 * M_PI));
   } else {
     for (int i = 0; i < plan.num_actions; ++i) actions.emplace_back(plan.action_mode[i], plan.action_magnitude[i]);
   }
@@ -530,9 +552,16 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
       return;
     }
   }
+  const bool can_translate = exec_->has_mode(modes::Mode::kTransY) || exec_->has_mode(modes::Mode::kTransZ);
   if (phase_ == CS::PHASE_ORIENT) {
     if (err_r > cfg_.tau_r_deg * kDeg) {
-      if (off.norm() * 1e3 > cfg_.recovery_tau_mm) {
+      if (off.norm() * 1e3 > cfg_.recovery_tau_mm && !can_translate && !recovery_skip_said_) {
+        // The duck's and the bunny's gaits have none: asked, the action failed (mode_failed) on the spot.
+        recovery_skip_said_ = true;
+        out->events.push_back(fmt("object %.1f mm from the workspace centre: no recovery, the gait has no translations",
+                                  off.norm() * 1e3));
+      }
+      if (off.norm() * 1e3 > cfg_.recovery_tau_mm && can_translate) {
         phase_ = CS::PHASE_RECOVER;
         trans_progress_phase_ = -1;  // a fresh recovery counts its progress afresh
         ++n_recoveries_;
@@ -540,6 +569,27 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
         Eigen::Vector3d target = center_;
         target.x() = est.t.x();
         request_plan(est, true, target, out);
+        return;
+      }
+      if (!exec_->reach_limits().empty()) {
+        // A gait without a mode the goal needs (no rolls: the truck, duck and bunny) aims at the nearest
+        // orientation it reaches from here, the estimate turned about hand z. Planned to the goal, the
+        // few degrees the grasp tilts such an object gave z-x-z plans a roll it cannot make, and a first
+        // yaw of up to 90 deg for a 30 deg goal (past the palm's range: mode_failed, 7 of 12 random yaw
+        // goals within 45 deg of the start).
+        Eigen::Quaterniond aim;
+        exec_->reach_distance(est.r, goal.orientation, &aim);
+        if (distance(aim, est.r) <= cfg_.tau_r_deg * kDeg) {
+          stop(CS::STOP_PLANNER_ERROR,
+               fmt("the goal is %.1f deg off (threshold %.1f deg), and the nearest orientation the modes reach from "
+                   "here is %.1f deg from it and within the threshold of where the object is: the rest is a tilt "
+                   "no mode takes out",
+                   err_r / kDeg, cfg_.tau_r_deg, distance(aim, goal.orientation) / kDeg) +
+                   " (" + exec_->reach_limits() + ")",
+               out);
+          return;
+        }
+        request_plan(est, false, est.t, out, &aim);
         return;
       }
       request_plan(est, false, est.t, out);

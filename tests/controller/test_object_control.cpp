@@ -35,6 +35,8 @@ class FakeExecutor : public modes::ModeExecutor {
                     const modes::MotorStatus&) override {
     EXPECT_TRUE(pose.valid);
     EXPECT_TRUE(std::isfinite(a.magnitude));
+    if (no_rolls && a.mode == modes::Mode::kRotX) ++rolls_asked;
+    if (no_translations && (a.mode == modes::Mode::kTransY || a.mode == modes::Mode::kTransZ)) ++translations_asked;
     action_ = a;
     ticks_left_ = 6;
     ++actions_;
@@ -68,6 +70,25 @@ class FakeExecutor : public modes::ModeExecutor {
   }
   modes::MotorCommand hold(const modes::MotorStatus&) const override { return {}; }
   int64_t regrasps() const override { return regrasps_; }
+  // With no_rolls, a gait like the truck's: it reaches only the start turned about hand z.
+  double reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
+                        Eigen::Quaterniond* nearest) const override {
+    if (!no_rolls) return ModeExecutor::reach_distance(start, goal, nearest);
+    const Eigen::Quaterniond d = (goal * start.inverse()).normalized();
+    const Eigen::Quaterniond reach = Eigen::Quaterniond(rot_z(2.0 * std::atan2(d.z(), d.w()))) * start;
+    if (nearest) *nearest = reach;
+    return reach.angularDistance(goal);
+  }
+  std::string reach_limits() const override { return no_rolls ? "no rolls" : ""; }
+  bool has_mode(modes::Mode m) const override {
+    if (m == modes::Mode::kRotX) return !no_rolls;
+    if (m == modes::Mode::kTransY || m == modes::Mode::kTransZ) return !no_translations;
+    return true;
+  }
+  bool no_rolls = false;
+  bool no_translations = false;  // like the duck's and the bunny's gaits
+  int rolls_asked = 0;           // roll actions begun with no_rolls
+  int translations_asked = 0;    // translations begun with no_translations
   int actions_ = 0;
   double trans_eff = 0.9;           // fraction of a translation achieved
   double trans_tilt_per_m = 0.0;    // roll (rad) a y translation gives the object, per metre
@@ -542,6 +563,69 @@ TEST(ObjectControl, RefusesAGoalWhoseTranslationWouldLoseItsOrientation) {
   controller::ControlConfig off;
   off.refuse_unholdable_goals = false;
   EXPECT_NO_THROW(make("cube", yawed, "0,-0.018,0", off));
+}
+
+// A gait without rolls aims at the nearest orientation it reaches from the estimate (turned about hand
+// z): a yaw goal 30 deg away, the object tilted 6 deg about hand y by the grasp, is only yawed (planned
+// to the goal, the z-x-z plan starts with a yaw of about 90 deg and then rolls), and the controller
+// stops once the tilt is all that is left, saying so; tilted 1 deg, it reaches the goal.
+TEST(ObjectControl, AGaitWithoutRollsOnlyYawsTowardTheGoal) {
+  controller::Goal goal;
+  goal.orientation = Eigen::Quaterniond(rot_z(30 * kDeg));
+  goal.label = "yaw 30";
+  for (const double tilt : {6.0, 1.0}) {
+    Harness h({goal});
+    h.exec->no_rolls = true;
+    h.world.r = Eigen::Quaterniond(rot_y(tilt * kDeg));
+    ASSERT_TRUE(h.run(40000)) << h.log();
+    EXPECT_EQ(h.exec->rolls_asked, 0) << tilt << "\n" << h.log();
+    const Eigen::Quaterniond d = (goal.orientation * h.world.r.inverse()).normalized();
+    EXPECT_LT(std::abs(2.0 * std::atan2(d.z(), d.w())), 3.0 * kDeg) << tilt << "\n" << h.log();  // yawed there
+    if (tilt > 3.0) {
+      EXPECT_EQ(h.dut->stop_reason(), CS::STOP_PLANNER_ERROR) << h.log();
+      EXPECT_NE(h.log().find("the rest is a tilt no mode takes out (no rolls)"), std::string::npos) << h.log();
+    } else {
+      EXPECT_TRUE(h.dut->succeeded()) << h.log();
+    }
+  }
+}
+
+// A roll of a few degrees left after a 90 deg roll, with a yaw after it: the z-x-z plan's first yaw only
+// lines the roll's axis up with hand x, and its size and sign follow the estimate's noise. Taken, each
+// replan asked a new yaw of 1.5-7 deg of either sign and the roll never came (no progress); the roll
+// goes first now, and the goal is reached in a few actions.
+TEST(ObjectControl, ASmallRollIsNotLostInYawsThatLineItsAxisUp) {
+  controller::ControlConfig cfg;
+  cfg.recovery_tau_mm = 30.0;
+  Harness h({controller::parse_orientation_goal("C")}, cfg, 0.8, 0.0);
+  ASSERT_TRUE(h.run(40000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_LE(h.dut->last_status().n_actions, 6) << h.log();
+  EXPECT_NEAR(controller::ObjectControl::reorder_error(0.1, 0.06), 0.006, 2e-4);  // about |psi theta|
+  EXPECT_NEAR(controller::ObjectControl::reorder_error(0.5, 0.0), 0.0, 1e-12);
+  cfg.reorder_tol_deg = 0.0;  // the plan as it comes: no progress
+  Harness old({controller::parse_orientation_goal("C")}, cfg, 0.8, 0.0);
+  old.run(40000);
+  EXPECT_FALSE(old.dut->succeeded()) << old.log();
+}
+
+// A gait without translations (the duck's, the bunny's) is never asked for a recovery: the controller
+// says once that it has none and goes on orienting; a goal with a translation is refused up front.
+TEST(ObjectControl, AGaitWithoutTranslationsIsNotAskedToRecover) {
+  controller::ControlConfig cfg;
+  cfg.recovery_tau_mm = 2.0;
+  Harness h({controller::parse_face_sequence("B,C")}, cfg, 0.9, 1.5);  // 1.5 mm of drift per rotation
+  h.exec->no_translations = true;
+  ASSERT_TRUE(h.run(60000)) << h.log();
+  EXPECT_TRUE(h.dut->succeeded()) << h.log();
+  EXPECT_EQ(h.exec->translations_asked, 0) << h.log();
+  EXPECT_EQ(h.dut->last_status().n_recoveries, 0) << h.log();
+  EXPECT_NE(h.log().find("no recovery, the gait has no translations"), std::string::npos) << h.log();
+  auto goal = controller::parse_orientation_goal("B");
+  goal.offset = controller::parse_translation("0,0,0.005");
+  auto e = std::make_unique<FakeExecutor>(nullptr, 1.0, 0.0);
+  e->no_translations = true;
+  EXPECT_THROW(controller::ObjectControl({}, {goal}, std::move(e)), std::invalid_argument);
 }
 
 // The truck's gait has no rolls and no yaw regrasps: from its start it reaches only yaws within the

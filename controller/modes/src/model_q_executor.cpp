@@ -451,6 +451,12 @@ double ModelQExecutor::reach_distance(const Eigen::Quaterniond& start, const Eig
   return reach.angularDistance(goal);
 }
 
+bool ModelQExecutor::has_mode(Mode mode) const {
+  if (mode == Mode::kRotX) return cfg_.can_roll;
+  if (mode == Mode::kTransY || mode == Mode::kTransZ) return cfg_.can_translate;
+  return mode == Mode::kRotZ;
+}
+
 std::string ModelQExecutor::reach_limits() const {
   if (cfg_.can_roll) return "";
   if (cfg_.can_regrasp) return "the " + object_.name + "'s gait has no rolls: it only yaws it";

@@ -50,6 +50,10 @@ struct ControlConfig {
   // Within this of theta = 0 (capped at tau_r) or theta = +-pi the z-x-z plan is ill-conditioned (psi
   // and phi large and nearly cancelling): the two yaws are merged into one, deg.
   double degenerate_theta_deg = 5.0;
+  // A plan's first yaw psi is skipped, the roll taken first and psi merged into the yaw after it, when
+  // that reordering moves the end by at most this (the angle between Rx(theta) Rz(psi) and
+  // Rz(psi) Rx(theta), about |theta psi| for small angles), deg.
+  double reorder_tol_deg = 0.5;
   double tau_r_deg = 3.0;           // goal orientation reached, deg
   // The distance of the goal test and of the measured step delta. The paper's dist_R (L2 of the
   // roll/pitch/yaw difference) is singular at pitch +-90 deg, where faces B and D lie (two orientations a
@@ -152,6 +156,9 @@ class ObjectControl {
   // Asks for a safe stop from outside (signal): holds and reports STOP_USER.
   void request_stop(int8_t reason, const std::string& text);
 
+  // How far the end of Rz(phi) Rx(theta) Rz(psi) moves when the roll goes first (rad).
+  static double reorder_error(double psi, double theta);
+
  private:
   enum class Step { kNeedPlan, kAwaitPlan, kActing, kSettling };
   struct Estimate {
@@ -170,7 +177,9 @@ class ObjectControl {
   int64_t exec_time(int64_t t) const;
   void run_phase(const TickInput& in, const Estimate& est, TickOutput* out);
   void begin_goal(TickOutput* out);
-  void request_plan(const Estimate& est, bool translation, const Eigen::Vector3d& target, TickOutput* out);
+  // A plan from the estimate to the goal's orientation, or to `aim` if given, and to `target`.
+  void request_plan(const Estimate& est, bool translation, const Eigen::Vector3d& target, TickOutput* out,
+                    const Eigen::Quaterniond* aim = nullptr);
   void on_plan(const fglcm::plan_t& plan, const Estimate& est, const TickInput& in, TickOutput* out);
   void on_action_done(const Estimate& before, const Estimate& after, TickOutput* out);
   double& sigma_for(modes::Mode m);
@@ -204,6 +213,7 @@ class ObjectControl {
     bool stalled(double err, double step, int limit);
   };
   ProgressWatch rotation_progress_;     // rotation error to the current goal
+  bool recovery_skip_said_ = false;     // a gait without translations: its skipped recovery was logged
   // Translation error to the current target (recovery: T_center in y and z; the translate phase: the
   // goal position), counted afresh in each phase entered.
   ProgressWatch translation_progress_;

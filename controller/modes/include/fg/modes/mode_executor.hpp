@@ -91,6 +91,8 @@ class ModeExecutor {
   }
   // What limits that reach beyond what can be held, in words ("" if nothing): said with a refusal.
   virtual std::string reach_limits() const { return ""; }
+  // Whether the object's gait has this mode at all (false: an action of it fails before anything moves).
+  virtual bool has_mode(Mode /*mode*/) const { return true; }
   // How far (rad) an orientation is from the nearest one a translation leaves the object in, and that
   // orientation; 0 (and the orientation itself) where a translation keeps any. A goal with a translation
   // is reached first in orientation, then translated (the paper's Alg. 3, which does not re-orient

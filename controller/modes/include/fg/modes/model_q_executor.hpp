@@ -346,6 +346,8 @@ class ModelQExecutor : public ModeExecutor {
   double reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
                         Eigen::Quaterniond* nearest = nullptr) const override;
   std::string reach_limits() const override;
+  // Rolls with can_roll, translations with can_translate; yaw always.
+  bool has_mode(Mode mode) const override;
   // For a cube: cube_square_distance. A y or z step ends in 3-4's hold with the palm at zero (turned
   // back first, 1-2 pinching, when it is turned: palm_back_before_take), the cube slipped square to
   // their pads; whatever yaw the palm gave it is gone. Else 0.
