@@ -122,6 +122,13 @@ if [ -x "$bin/controller" ] && ! check=$("$bin/controller" --check-task --object
   write_refusal "task refused: $why"
   exit 2
 fi
+# A schedule fg_perturb would refuse once started (and the lockstep run would then wait for it).
+if [ -n "$perturb" ] && [ -x "$bin/fg_perturb" ] && ! check=$("$bin/fg_perturb" --check --schedule "$perturb" 2>&1); then
+  why=$(echo "$check" | sed 's/^[0-9:.]* \[fg_perturb\] ERROR: //' | tr '\n' ' ' | sed 's/ *$//')
+  echo "launch.sh: --perturb: $why" >&2
+  write_refusal "task refused: --perturb: $why"
+  exit 2
+fi
 [ -n "$lcm_url" ] || lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"
 export LCM_DEFAULT_URL="$lcm_url"
 # Two stacks on one bus hear each other's commands, status and poses, and both runs are spoiled without

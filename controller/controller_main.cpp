@@ -208,7 +208,7 @@ int do_main(int argc, char** argv) {
     }
     // The start is sim_driver's (or the rig's) to place; a start that cannot rest on the stand is
     // refused here too, so launch.sh's task check catches it before anything starts.
-    const Eigen::Quaterniond start = controller::parse_orientation_goal(o.start).orientation;
+    const Eigen::Quaterniond start = controller::parse_orientation_goal(o.start, "start").orientation;
     const std::string why = fg::start_tilt_problem(start, o.object);
     if (!why.empty()) throw std::invalid_argument("start " + o.start + ": " + why);
     mode_cfg = modes::model_q_config_for(o.object);

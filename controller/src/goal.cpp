@@ -34,20 +34,21 @@ std::vector<double> parse_numbers(const std::string& text, size_t expected, cons
 
 }  // namespace
 
-Goal parse_orientation_goal(const std::string& text) {
+Goal parse_orientation_goal(const std::string& text, const char* what) {
   Goal g;
   if (text.size() == 1) {
     const auto face = cube_face_index(text[0]);
-    if (!face) throw std::invalid_argument("goal '" + text + "': a face must be one of A-F");
+    if (!face) throw std::invalid_argument(std::string(what) + " '" + text + "': a face must be one of A-F");
     g.face = *face;
     g.orientation = cube_face_orientation(*face);
     g.label = std::string(1, static_cast<char>('A' + *face));
     return g;
   }
-  const auto q = parse_numbers(text, 4, "orientation w,x,y,z");
+  const auto q = parse_numbers(text, 4, (std::string(what) + " orientation w,x,y,z").c_str());
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   if (std::fabs(n - 1.0) > 1e-3)
-    throw std::invalid_argument("orientation '" + text + "' is not a unit quaternion (norm " + std::to_string(n) + ")");
+    throw std::invalid_argument(std::string(what) + " orientation '" + text + "' is not a unit quaternion (norm " +
+                                std::to_string(n) + ")");
   g.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
   g.label = "q(" + text + ")";
   return g;

@@ -1,10 +1,11 @@
 // Publishes a schedule of perturbations (force/torque pulses on the object) on PERTURBATION, as a poking
 // device would. In lockstep (--clock sim) it is a participant, so pulses start at exact simulated times.
 //
-//   fg_perturb --schedule "t:fx,fy,fz[,tx,ty,tz][:duration];..." [--clock real|sim] [--lcm-url URL]
+//   fg_perturb --schedule "t:fx,fy,fz[,tx,ty,tz][:duration];..." [--clock real|sim] [--lcm-url URL] [--check]
 //
 // t in s of stack time since this tool's first tick, forces in N and torques in N m (hand frame),
-// duration in s (default 0.2). Exits 0 after the last pulse, 2 on a bad schedule.
+// duration in s (default 0.2). Exits 0 after the last pulse, 2 on a bad schedule. --check only parses
+// the schedule and exits (launch.sh runs it before it starts any process).
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
@@ -77,6 +78,8 @@ int do_main(int argc, char** argv) {
   app.add_option("--schedule", schedule, "t:fx,fy,fz[,tx,ty,tz][:duration];...  (s, N, N m, s)")->required();
   app.add_option("--clock", clock, "real | sim (lockstep participant)")->check(CLI::IsMember({"real", "sim"}));
   app.add_option("--lcm-url", url, "LCM URL");
+  bool check = false;
+  app.add_flag("--check", check, "only check the schedule, print how many pulses it has, and exit");
   std::vector<Pulse> pulses;
   try {
     app.parse(argc, argv);
@@ -86,6 +89,10 @@ int do_main(int argc, char** argv) {
   } catch (const std::exception& e) {
     FG_LOG_ERROR("bad schedule: %s", e.what());
     return 2;
+  }
+  if (check) {
+    std::printf("schedule ok: %zu pulse(s)\n", pulses.size());
+    return 0;
   }
   install_shutdown_handlers();
   Bus bus(url);

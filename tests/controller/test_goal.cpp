@@ -34,6 +34,19 @@ TEST(Goal, BadInputIsAClearError) {
   EXPECT_THROW(fg::controller::parse_translation("0,0.031,0"), std::invalid_argument);
   EXPECT_THROW(fg::controller::parse_translation("0,nan,0"), std::invalid_argument);
   EXPECT_THROW(fg::controller::parse_translation("0,-0.018"), std::invalid_argument);
+  // The message names what was parsed: a bad start is not called a goal.
+  auto message = [](const std::string& text, const char* what) {
+    try {
+      parse_orientation_goal(text, what);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("Z", "start"), "start 'Z': a face must be one of A-F");
+  EXPECT_EQ(message("Z", "goal"), "goal 'Z': a face must be one of A-F");
+  EXPECT_EQ(message("2,0,0,0", "start").rfind("start orientation '2,0,0,0' is not a unit quaternion", 0), 0u);
+  EXPECT_EQ(message("1,0,0", "start").rfind("start orientation w,x,y,z: expected 4", 0), 0u);
 }
 
 }  // namespace

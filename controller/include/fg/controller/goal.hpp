@@ -22,8 +22,8 @@ struct Goal {
 };
 
 // "A".."F" (any case) or "w,x,y,z" (normalised if within 1e-3 of unit, else an error).
-// Throws std::invalid_argument with a message on bad input.
-Goal parse_orientation_goal(const std::string& text);
+// Throws std::invalid_argument with a message on bad input, naming it as `what` ("goal", "start").
+Goal parse_orientation_goal(const std::string& text, const char* what = "goal");
 // "F,A,B" (faces only). Throws std::invalid_argument.
 std::vector<Goal> parse_face_sequence(const std::string& text);
 // "x,y,z" in metres. Throws std::invalid_argument.
