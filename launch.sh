@@ -76,7 +76,7 @@ done
 case "$object" in cube|sphere|truck|duck|bunny) ;; *) echo "launch.sh: unknown object '$object'" >&2; exit 2 ;; esac
 case "$clock" in real|sim) ;; *) echo "launch.sh: --clock must be real or sim" >&2; exit 2 ;; esac
 case "$driver" in sim|hw) ;; *) echo "launch.sh: --driver must be sim or hw" >&2; exit 2 ;; esac
-[[ "$seed" =~ ^[0-9]+$ ]] || { echo "launch.sh: --seed must be a non-negative integer" >&2; exit 2; }
+[[ "$seed" =~ ^[0-9]{1,18}$ ]] || { echo "launch.sh: --seed must be a non-negative integer of at most 18 digits" >&2; exit 2; }
 if [ -n "$duration" ] && ! [[ "$duration" =~ ^[0-9]+([.][0-9]+)?$ ]]; then
   echo "launch.sh: --duration must be a number of seconds" >&2; exit 2
 fi
@@ -135,8 +135,15 @@ export LCM_DEFAULT_URL="$lcm_url"
 # a word. A stack already live on this bus (any of its high-rate channels heard within half a second;
 # a camera tracker's OBJECT_POSE alone is not one) is refused: give this run a bus of its own.
 if [ -x "$bin/fg_bus_probe" ]; then
-  heard=$("$bin/fg_bus_probe" --lcm-url "$lcm_url" count --seconds 0.5 \
-    --channel 'HAND_COMMAND|HAND_STATUS|SIM_TRUTH|SIM_CLOCK|CONTROLLER_STATUS' 2>/dev/null | sed -n 's/^received=//p')
+  # The probe is also the first to open the bus: a URL LCM cannot open is refused here, with its reason.
+  if ! probe=$("$bin/fg_bus_probe" --lcm-url "$lcm_url" count --seconds 0.5 \
+      --channel 'HAND_COMMAND|HAND_STATUS|SIM_TRUTH|SIM_CLOCK|CONTROLLER_STATUS' 2>&1); then
+    why=$(echo "$probe" | grep -v '^received=' | sed 's/^[0-9:.]* \[fg_bus_probe\] ERROR: //' | tr '\n' ' ' | sed 's/ *$//')
+    echo "launch.sh: --lcm-url: $why" >&2
+    write_refusal "bus unusable: $why"
+    exit 2
+  fi
+  heard=$(echo "$probe" | sed -n 's/^received=//p')
   if [ "${heard:-0}" -gt 0 ] 2>/dev/null; then
     why="another stack is live on the LCM bus $lcm_url ($heard of its messages in 0.5 s); give this run its own bus, e.g. --lcm-url 'udpm://239.255.76.67:$((7668 + RANDOM % 200))?ttl=0', or stop the other"
     echo "launch.sh: $why" >&2

@@ -28,7 +28,7 @@ number='^[0-9]+([.][0-9]+)?$'
 [[ "$every" =~ $number ]] || { echo "fig9b.sh: --every must be a non-negative number (s)" >&2; exit 2; }
 [[ "$pulses" =~ ^[0-9]+$ ]] && [ "$pulses" -ge 1 ] && [ "$pulses" -le 100 ] ||
   { echo "fig9b.sh: --pulses must be 1-100" >&2; exit 2; }
-[[ "$seed" =~ ^[0-9]+$ ]] || { echo "fig9b.sh: --seed must be a non-negative integer" >&2; exit 2; }
+[[ "$seed" =~ ^[0-9]{1,18}$ ]] || { echo "fig9b.sh: --seed must be a non-negative integer of at most 18 digits" >&2; exit 2; }
 
 schedule=""
 for ((i = 0; i < pulses; i++)); do

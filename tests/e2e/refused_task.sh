@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # ./launch.sh refuses a task the controller would refuse (a cube goal no held orientation comes near, a
 # yawed goal with a translation, a start tilted off its stand) before any process starts: exit code 2,
-# the reason on stderr, and a summary.json that says why; a malformed goal and a bad --perturb schedule
-# the same way, and a bus another stack is live on.
+# the reason on stderr, and a summary.json that says why; a malformed goal, a bad --perturb schedule
+# and an LCM URL that cannot be opened the same way, and a bus another stack is live on.
 set -u
 root="$1"; build="$2"
 export FG_BUILD_DIR="$build"
@@ -27,6 +27,7 @@ check translation_loses_orientation "has a translation, which loses its orientat
 check tilted_start "tilted 30.0 deg on the stand" --start 0.96593,0.25882,0,0 --goal B
 check malformed_goal "is not a number" --goal 'a"b\c'
 check bad_perturb_schedule "--perturb: bad schedule: 'garbage'" --goal B --perturb garbage
+check bad_lcm_url "cannot open the LCM bus at 'garbage'" --goal B --lcm-url garbage
 # Another stack's traffic (a stand-in: heartbeats on HAND_STATUS) on this run's bus.
 url="udpm://239.255.76.71:$((7700 + $$ % 200))?ttl=0"
 "$build/bin/fg_bus_probe" --lcm-url "$url" publish --channel HAND_STATUS --count 2000 --rate 200 >/dev/null 2>&1 &
@@ -34,5 +35,5 @@ probe=$!
 sleep 0.3
 check busy_bus "another stack is live on the LCM bus" --goal B --lcm-url "$url"
 kill $probe 2>/dev/null; wait $probe 2>/dev/null
-[ $fail -eq 0 ] && echo "refused tasks: all six refused before anything started, with a summary.json"
+[ $fail -eq 0 ] && echo "refused tasks: all seven refused before anything started, with a summary.json"
 exit $fail
