@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 namespace fg::modes {
 
@@ -365,31 +366,43 @@ double planar_residual(const Eigen::Matrix3d& R, int a, int b, double period) {
 }
 }  // namespace
 
+namespace {
+// The cube's 24 symmetries: the signed permutation matrices of determinant +1.
+const std::vector<Eigen::Matrix3d>& cube_symmetries() {
+  static const std::vector<Eigen::Matrix3d> kAll = [] {
+    std::vector<Eigen::Matrix3d> all;
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (const auto& pm : perms) {
+      for (int signs = 0; signs < 8; ++signs) {
+        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+        for (int i = 0; i < 3; ++i) S(pm[i], i) = (signs >> i) & 1 ? -1.0 : 1.0;
+        if (S.determinant() > 0.0) all.push_back(S);
+      }
+    }
+    return all;
+  }();
+  return kAll;
+}
+}  // namespace
+
 double cube_hold_distance(const Eigen::Quaterniond& orientation, double roll_band, Eigen::Quaterniond* nearest) {
   const Eigen::Matrix3d R = orientation.normalized().toRotationMatrix();
   double best = std::numeric_limits<double>::infinity();
   Eigen::Matrix3d best_near = R;
-  // The 24 symmetries: signed permutation matrices of determinant +1.
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (const auto& pm : perms) {
-    for (int signs = 0; signs < 8; ++signs) {
-      Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-      for (int i = 0; i < 3; ++i) S(pm[i], i) = (signs >> i) & 1 ? -1.0 : 1.0;
-      if (S.determinant() < 0.0) continue;
-      // M = R S = Rz(yaw) Ry(pitch) Rx(roll), extrinsic X-Y-Z.
-      const Eigen::Matrix3d M = R * S;
-      const double pitch = std::asin(std::clamp(-M(2, 0), -1.0, 1.0));
-      const double roll = std::atan2(M(2, 1), M(2, 2));
-      const double yaw = std::atan2(M(1, 0), M(0, 0));
-      const double excess = std::max(0.0, std::abs(roll) - roll_band);
-      const double d = std::hypot(pitch, excess);
-      if (d < best) {
-        best = d;
-        const double kept = std::clamp(roll, -roll_band, roll_band);
-        best_near = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(kept, Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix() *
-                    S.transpose();
-      }
+  for (const Eigen::Matrix3d& S : cube_symmetries()) {
+    // M = R S = Rz(yaw) Ry(pitch) Rx(roll), extrinsic X-Y-Z.
+    const Eigen::Matrix3d M = R * S;
+    const double pitch = std::asin(std::clamp(-M(2, 0), -1.0, 1.0));
+    const double roll = std::atan2(M(2, 1), M(2, 2));
+    const double yaw = std::atan2(M(1, 0), M(0, 0));
+    const double excess = std::max(0.0, std::abs(roll) - roll_band);
+    const double d = std::hypot(pitch, excess);
+    if (d < best) {
+      best = d;
+      const double kept = std::clamp(roll, -roll_band, roll_band);
+      best_near = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(kept, Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix() *
+                  S.transpose();
     }
   }
   if (nearest) *nearest = Eigen::Quaterniond(best_near).normalized();
@@ -400,19 +413,13 @@ double cube_square_distance(const Eigen::Quaterniond& orientation, Eigen::Quater
   const Eigen::Quaterniond R = orientation.normalized();
   double best = std::numeric_limits<double>::infinity();
   Eigen::Quaterniond best_near = R;
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (const auto& pm : perms) {
-    for (int signs = 0; signs < 8; ++signs) {
-      Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-      for (int i = 0; i < 3; ++i) S(pm[i], i) = (signs >> i) & 1 ? -1.0 : 1.0;
-      if (S.determinant() < 0.0) continue;
-      // The square orientation N with N S = I: each body axis along a hand axis.
-      const Eigen::Quaterniond N(Eigen::Matrix3d(S.transpose()));
-      const double d = R.angularDistance(N);
-      if (d < best) {
-        best = d;
-        best_near = N;
-      }
+  for (const Eigen::Matrix3d& S : cube_symmetries()) {
+    // The square orientation N with N S = I: each body axis along a hand axis.
+    const Eigen::Quaterniond N(Eigen::Matrix3d(S.transpose()));
+    const double d = R.angularDistance(N);
+    if (d < best) {
+      best = d;
+      best_near = N;
     }
   }
   if (nearest) *nearest = best_near.normalized();
