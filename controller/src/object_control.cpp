@@ -575,7 +575,7 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
         // A gait without a mode the goal needs (no rolls: the truck, duck and bunny) aims at the nearest
         // orientation it reaches from here, the estimate turned about hand z. Planned to the goal, the
         // few degrees the grasp tilts such an object gave z-x-z plans a roll it cannot make, and a first
-        // yaw of up to 90 deg for a 30 deg goal (past the palm's range: mode_failed, 7 of 12 random yaw
+        // yaw of up to 90 deg for a 30 deg goal (past the palm's range: mode_failed, 8 of 12 random yaw
         // goals within 45 deg of the start).
         Eigen::Quaterniond aim;
         exec_->reach_distance(est.r, goal.orientation, &aim);
