@@ -270,9 +270,27 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "[launch] not built yet, so not running: ${missing[*]}"
 fi
 
+# A process that exits while the controller still runs is said at once, with its exit code: in lockstep
+# the run would otherwise only wait for it and end, 10 s later, as a silent clock. fg_perturb exits by
+# design after its last pulse (code 0).
+reported=" "
+report_exits() {
+  local i p n rc
+  for i in "${!pids[@]}"; do
+    p="${pids[$i]}"; n="${names[$i]}"
+    [ "$p" = "$controller_pid" ] && continue
+    [[ "$reported" == *" $n "* ]] && continue
+    kill -0 "$p" 2>/dev/null && continue
+    rc=0; wait "$p" 2>/dev/null || rc=$?
+    reported="$reported$n "
+    [ "$n" = fg_perturb ] && [ $rc -eq 0 ] && continue
+    echo "[launch] WARNING: $n exited (code $rc) while the controller runs: see $out/$n.log" | sed "s|$root/||g" >&2
+  done
+}
 limit="${duration:-600}"
 t0=$(date +%s.%N)
 while [ $interrupted -eq 0 ]; do
+  report_exits
   now=$(date +%s.%N)
   if awk -v a="$now" -v b="$t0" -v l="$limit" 'BEGIN{exit !(a-b>=l)}'; then
     echo "[launch] time limit of ${limit} s reached"; break
