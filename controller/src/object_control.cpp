@@ -89,26 +89,24 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     if (!why.empty()) throw std::invalid_argument(why);
     // Translated once its orientation is reached, and not re-oriented after (Alg. 3): the translation
     // must keep that orientation.
+    // A translation within tau_T of where the grasp leaves the object is never made.
+    auto translated = [this](const Goal& g) {
+      return g.position || (g.offset && std::hypot(g.offset->y(), g.offset->z()) * 1e3 > cfg_.tau_t_mm);
+    };
+    const bool can_translate = exec_->has_mode(modes::Mode::kTransY) || exec_->has_mode(modes::Mode::kTransZ);
+    for (size_t i = 0; i < goals_.size() && !can_translate; ++i) {
+      if (translated(goals_[i]))
+        throw std::invalid_argument("goal " + std::to_string(i + 1) + " (" + goals_[i].label +
+                                    ") has a translation, and the object's gait has no translations");
+    }
     const std::string lost = first_far_goal(
-        [this](const Goal& g, Eigen::Quaterniond* near) {
-          const bool translated = g.position || (g.offset && std::hypot(g.offset->y(), g.offset->z()) * 1e3 > cfg_.tau_t_mm);
-          if (!translated) {
-            *near = g.orientation;
-            return 0.0;
-          }
-          return exec_->translate_hold_distance(g.orientation, near);
+        [this, &translated](const Goal& g, Eigen::Quaterniond* near) {
+          return translated(g) ? exec_->translate_hold_distance(g.orientation, near) : 0.0;
         },
         "has a translation, which loses its orientation: the nearest orientation a translation leaves the object in");
     if (!lost.empty()) {
       const std::string limits = exec_->translate_hold_limits();
       throw std::invalid_argument(limits.empty() ? lost : lost + "; " + limits);
-    }
-    if (!exec_->has_mode(modes::Mode::kTransY) && !exec_->has_mode(modes::Mode::kTransZ)) {
-      for (size_t i = 0; i < goals_.size(); ++i) {
-        if (goals_[i].position || goals_[i].offset)
-          throw std::invalid_argument("goal " + std::to_string(i + 1) + " (" + goals_[i].label +
-                                      ") has a translation, and the object's gait has no translations");
-      }
     }
   }
   sigma_rz_ = std::clamp(cfg_.sigma_rz_deg, cfg_.sigma_min_deg, cfg_.sigma_max_deg) * kDeg;
@@ -552,9 +550,9 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
       return;
     }
   }
-  const bool can_translate = exec_->has_mode(modes::Mode::kTransY) || exec_->has_mode(modes::Mode::kTransZ);
   if (phase_ == CS::PHASE_ORIENT) {
     if (err_r > cfg_.tau_r_deg * kDeg) {
+      const bool can_translate = exec_->has_mode(modes::Mode::kTransY) || exec_->has_mode(modes::Mode::kTransZ);
       if (off.norm() * 1e3 > cfg_.recovery_tau_mm && !can_translate && !recovery_skip_said_) {
         // The duck's and the bunny's gaits have none: asked, the action failed (mode_failed) on the spot.
         recovery_skip_said_ = true;
@@ -582,10 +580,11 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
         if (distance(aim, est.r) <= cfg_.tau_r_deg * kDeg) {
           stop(CS::STOP_PLANNER_ERROR,
                fmt("the goal is %.1f deg off (threshold %.1f deg), and the nearest orientation the modes reach from "
-                   "here is %.1f deg from it and within the threshold of where the object is: the rest is a tilt "
-                   "no mode takes out",
+                   "here is %.1f deg from it",
                    err_r / kDeg, cfg_.tau_r_deg, distance(aim, goal.orientation) / kDeg) +
-                   " (" + exec_->reach_limits() + ")",
+                   " and within the threshold of where the object is: the rest (a tilt the grasp gave it, or a yaw "
+                   "past the palm's range) is out of the gait's reach (" +
+                   exec_->reach_limits() + ")",
                out);
           return;
         }

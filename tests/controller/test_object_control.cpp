@@ -583,7 +583,7 @@ TEST(ObjectControl, AGaitWithoutRollsOnlyYawsTowardTheGoal) {
     EXPECT_LT(std::abs(2.0 * std::atan2(d.z(), d.w())), 3.0 * kDeg) << tilt << "\n" << h.log();  // yawed there
     if (tilt > 3.0) {
       EXPECT_EQ(h.dut->stop_reason(), CS::STOP_PLANNER_ERROR) << h.log();
-      EXPECT_NE(h.log().find("the rest is a tilt no mode takes out (no rolls)"), std::string::npos) << h.log();
+      EXPECT_NE(h.log().find("is out of the gait's reach (no rolls)"), std::string::npos) << h.log();
     } else {
       EXPECT_TRUE(h.dut->succeeded()) << h.log();
     }
