@@ -60,3 +60,13 @@ if(TARGET benchmark::benchmark)
   target_link_libraries(tracker_microbench PRIVATE fg_tracker benchmark::benchmark)
   target_compile_definitions(tracker_microbench PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")
 endif()
+
+# The tracker on the scenes of a recorded stack run (SIM_TRUTH of its run.lcmlog), scored against that truth.
+if(TARGET fg_tracker_node)
+  add_executable(tracker_replay apps/tracker_replay_main.cpp)
+  target_link_libraries(tracker_replay PRIVATE fg_tracker_node CLI11::CLI11)
+  target_compile_definitions(tracker_replay PRIVATE FG_TRACKER_ASSET_DIR="${FG_TRACKER_ASSET_DIR}")
+  if(TARGET fg_assets)
+    add_dependencies(tracker_replay fg_assets)
+  endif()
+endif()

@@ -1,5 +1,6 @@
 # The whole stack as separate processes over a real LCM bus, in lockstep, on a small rotation.
-if(TARGET sim_driver AND TARGET tracker_sim AND TARGET planner AND TARGET controller AND TARGET score_run)
+if(TARGET sim_driver AND TARGET tracker_sim AND TARGET tracker_replay AND TARGET planner AND TARGET controller
+   AND TARGET score_run)
   add_test(NAME e2e.small_rotation_lockstep
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_e2e.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.small_rotation_lockstep PROPERTIES LABELS e2e TIMEOUT 300 RUN_SERIAL TRUE)
@@ -9,6 +10,9 @@ if(TARGET sim_driver AND TARGET tracker_sim AND TARGET planner AND TARGET contro
   add_test(NAME e2e.a_stalled_machine_is_held_through
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stall_stack.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.a_stalled_machine_is_held_through PROPERTIES LABELS e2e TIMEOUT 150 RUN_SERIAL TRUE)
+  add_test(NAME e2e.the_duck_is_tracked_gripped_and_replayed
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/duck_yaw.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.the_duck_is_tracked_gripped_and_replayed PROPERTIES LABELS e2e TIMEOUT 200 RUN_SERIAL TRUE)
   add_test(NAME e2e.launch_refuses_a_task_before_anything_starts
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/refused_task.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.launch_refuses_a_task_before_anything_starts PROPERTIES LABELS e2e TIMEOUT 60)

@@ -1,7 +1,9 @@
 // The process logic without transport: truth messages in, valid object_pose_t out with capture time, latency
 // and state; bad truth (wrong object, NaN, off camera, stale) rejected and counted.
+#include "fg/common/cube_faces.hpp"
 #include "fg/common/validate.hpp"
 #include "fg/tracker_sim/eval_scene.hpp"
+#include "fg/tracker_sim/objects.hpp"
 #include "fg/tracker_sim/tracker_node.hpp"
 #include "truth_message.hpp"
 
@@ -12,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 namespace fg::tracker_sim {
@@ -188,6 +191,40 @@ TEST(TrackerNode, SampleFramesAreWrittenOffTheFramePath) {
     EXPECT_NE(dut.sample_error().find("frame_000060.png"), std::string::npos) << dut.sample_error();
   }
   std::filesystem::remove_all(cfg.frames_dir);
+}
+
+// The tools' --start and --prior-position: a face letter, a quaternion or "search"; bad text is refused by
+// name rather than read as something else.
+TEST(StartPrior, FacesQuaternionsAndSearch) {
+  Eigen::Vector3d pos;
+  const auto a = parse_start_prior("A", "0,0,-0.13", &pos);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_TRUE(pos.isApprox(Eigen::Vector3d(0, 0, -0.13)));
+  EXPECT_TRUE(a->translation().isApprox(pos));
+  EXPECT_TRUE(a->linear().isApprox(cube_face_orientation(0).toRotationMatrix()));
+  const auto q = parse_start_prior("0,0,0,2", "0.01,0,-0.1", &pos);  // normalised: 180 deg about z
+  ASSERT_TRUE(q.has_value());
+  EXPECT_NEAR(q->linear()(0, 0), -1.0, 1e-12);
+  EXPECT_FALSE(parse_start_prior("search", "0,0,-0.13", &pos).has_value());
+  EXPECT_TRUE(pos.isApprox(Eigen::Vector3d(0, 0, -0.13)));
+  for (const char* bad : {"Q", "1,0,0", "0,0,0,0", "1,x,0,0", "1,0,0,nan", ""}) {
+    EXPECT_THROW(parse_start_prior(bad, "0,0,-0.13", &pos), std::invalid_argument) << bad;
+  }
+  for (const char* bad : {"0,0", "0,0,-0.13,1", "0,0,inf", "0;0;0"}) {
+    EXPECT_THROW(parse_start_prior("A", bad, &pos), std::invalid_argument) << bad;
+  }
+}
+
+// The photometric term by default only for the objects whose shape alone leaves the pose ambiguous.
+TEST(ColourFlag, AutoIsOnOnlyForTheSymmetricShapes) {
+  EXPECT_TRUE(resolve_colour_flag("auto", "cube"));
+  EXPECT_TRUE(resolve_colour_flag("auto", "sphere"));
+  for (const char* o : {"truck", "duck", "bunny"}) {
+    EXPECT_FALSE(resolve_colour_flag("auto", o)) << o;
+    EXPECT_TRUE(resolve_colour_flag("on", o)) << o;
+  }
+  EXPECT_FALSE(resolve_colour_flag("off", "cube"));
+  EXPECT_THROW(resolve_colour_flag("yes", "cube"), std::invalid_argument);
 }
 
 }  // namespace

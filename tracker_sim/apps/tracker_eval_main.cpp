@@ -78,6 +78,7 @@ int do_main(int argc, char** argv) {
   double elevation = -30.0;
   bool verbose = false;
   bool unknown_orientation = false;
+  std::string colour_flag = "auto";
   app.add_option("--object", object, "object name: cube, sphere, truck, duck, bunny");
   app.add_option("--frames", frames, "number of camera frames at 60 Hz (count)")->check(CLI::Range(1, 10000000));
   app.add_option("--seed", seed, "random seed of the motion, initial error and sensor noise");
@@ -103,6 +104,9 @@ int do_main(int argc, char** argv) {
   app.add_option("--drop-frames", drop_frames, "frames dropped each time (count)")->check(CLI::Range(0, 1000));
   app.add_flag("--unknown-orientation", unknown_orientation,
                "start from a position prior only (search SO(3)) instead of a pose 3 mm / 5 deg off");
+  app.add_option("--colour", colour_flag,
+                 "photometric term: auto (as tracker_sim: on for the cube and the sphere), on or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -130,7 +134,9 @@ int do_main(int argc, char** argv) {
   fg::tracker_sim::D415Config cam_cfg;
   fg::tracker_sim::SyntheticD415 camera(mesh, cam_cfg, T_H_C, seed);
   fg::tracker_sim::SyntheticD415 preview_camera(mesh, cam_cfg, T_H_C, seed + 7777);
-  fg::tracker_sim::PoseTracker tracker(mesh, camera.intrinsics(), T_H_C);
+  fg::tracker_sim::TrackerConfig tracker_cfg;
+  tracker_cfg.use_colour = fg::tracker_sim::resolve_colour_flag(colour_flag, object);
+  fg::tracker_sim::PoseTracker tracker(mesh, camera.intrinsics(), T_H_C, tracker_cfg);
   fg::tracker_sim::MotionConfig motion_cfg;
   motion_cfg.segment_s = segment_s;
   fg::tracker_sim::ScriptedMotion motion(seed, mesh.bounding_radius(), motion_cfg);

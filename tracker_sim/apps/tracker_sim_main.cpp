@@ -11,7 +11,6 @@
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
-#include "fg/common/cube_faces.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/log.hpp"
 #include "fg/common/realtime.hpp"
@@ -26,7 +25,6 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,14 +37,6 @@ constexpr int32_t kCodeNoTruth = 1;       // no or stale simulator truth: no fra
 constexpr int32_t kCodeTruthRejected = 2;  // truth could not be rendered (wrong object, off camera, bad values)
 constexpr int32_t kCodeLost = 3;          // track lost, re-initialising
 constexpr int32_t kCodeSearching = 4;     // initial search for the object
-
-std::vector<double> parse_numbers(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(std::stod(item));
-  return out;
-}
 
 int do_main(int argc, char** argv) {
   log::set_process_name("tracker_sim");
@@ -66,6 +56,10 @@ int do_main(int argc, char** argv) {
   app.add_option("--lcm-url", lcm_url, "LCM URL (default $LCM_DEFAULT_URL or udpm ttl=0)");
   app.add_option("--clock", clock, "real | sim (lockstep participant)")->check(CLI::IsMember({"real", "sim"}));
   app.add_option("--object", cfg.object, "object name: cube, sphere, truck, duck, bunny");
+  std::string colour_flag = "auto";
+  app.add_option("--colour", colour_flag,
+                 "photometric term: auto (on for the cube and the sphere, whose shapes are symmetric), on or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--seed", seed, "sensor-noise seed");
   app.add_option("--asset-dir", asset_dir, "directory of the simulator's generated object assets");
   app.add_option("--start", start,
@@ -92,23 +86,8 @@ int do_main(int argc, char** argv) {
   }
   cfg.seed = static_cast<uint64_t>(seed);
   try {
-    const std::vector<double> p = parse_numbers(prior_position);
-    if (p.size() != 3) throw std::invalid_argument("--prior-position needs x,y,z");
-    cfg.prior_position_H = Eigen::Vector3d(p[0], p[1], p[2]);
-    if (start != "search") {
-      Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
-      prior.translation() = cfg.prior_position_H;
-      if (start.size() == 1) {
-        const auto face = cube_face_index(start[0]);
-        if (!face) throw std::invalid_argument("--start: unknown face '" + start + "'");
-        prior.linear() = cube_face_orientation(*face).toRotationMatrix();
-      } else {
-        const std::vector<double> q = parse_numbers(start);
-        if (q.size() != 4) throw std::invalid_argument("--start needs a face letter or w,x,y,z");
-        prior.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-      }
-      cfg.prior_pose_H = prior;
-    }
+    cfg.prior_pose_H = tracker_sim::parse_start_prior(start, prior_position, &cfg.prior_position_H);
+    cfg.tracker.use_colour = tracker_sim::resolve_colour_flag(colour_flag, cfg.object);
   } catch (const std::exception& e) {
     FG_LOG_ERROR("bad flag: %s", e.what());
     return 2;
@@ -137,8 +116,9 @@ int do_main(int argc, char** argv) {
   to.rate_hz = rate_hz;
   to.participant = fglcm::health_t::PROC_TRACKER;
   auto ticks = make_tick_source(*bus, to);
-  FG_LOG_INFO("tracking '%s' at %.0f Hz, clock %s, latency %.1f ms, %s, bus %s", cfg.object.c_str(), rate_hz,
-              clock.c_str(), cfg.latency_ms, cfg.prior_pose_H ? "known start" : "searching for the orientation",
+  FG_LOG_INFO("tracking '%s' at %.0f Hz, clock %s, latency %.1f ms, %s, %s, bus %s", cfg.object.c_str(), rate_hz,
+              clock.c_str(), cfg.latency_ms, cfg.tracker.use_colour ? "depth and colour" : "depth only",
+              cfg.prior_pose_H ? "known start" : "searching for the orientation",
               bus->url().c_str());
 
   const int preview_every = preview_hz > 0 ? std::max(1, static_cast<int>(std::lround(rate_hz / preview_hz))) : 0;

@@ -72,3 +72,16 @@ ObjectMesh load_object(const std::string& name, const std::string& asset_dir) {
 }
 
 }  // namespace fg::tracker_sim
+
+namespace fg::tracker_sim {
+
+bool colour_term_by_default(const std::string& name) { return name == "cube" || name == "sphere"; }
+
+bool resolve_colour_flag(const std::string& flag, const std::string& object) {
+  if (flag == "auto") return colour_term_by_default(object);
+  if (flag == "on") return true;
+  if (flag == "off") return false;
+  throw std::invalid_argument("--colour must be auto, on or off (got '" + flag + "')");
+}
+
+}  // namespace fg::tracker_sim

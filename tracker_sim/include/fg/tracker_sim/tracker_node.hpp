@@ -19,6 +19,12 @@ namespace fg::tracker_sim {
 
 class SampleWriter;
 
+// The tracker's initial prior from the command line's --start and --prior-position: a cube face letter A-F
+// (the cube convention; A is the scenes' placement) or w,x,y,z at that position, or nullopt for "search"
+// (the orientation searched from the position alone). Throws std::invalid_argument naming the bad text.
+std::optional<Eigen::Isometry3d> parse_start_prior(const std::string& start, const std::string& prior_position,
+                                                   Eigen::Vector3d* position_out);
+
 struct NodeConfig {
   std::string object = "cube";
   CameraPlacement placement;
@@ -77,6 +83,8 @@ class TrackerNode {
   [[nodiscard]] TrackState state() const { return tracker_.state(); }
   [[nodiscard]] const TrackResult& last_result() const { return last_result_; }
   [[nodiscard]] double last_cpu_ms() const { return last_cpu_ms_; }
+  // The scene the last frame was rendered from (the converted truth), if any.
+  [[nodiscard]] const std::optional<SceneTruth>& last_scene() const { return last_scene_; }
 
  private:
   NodeConfig cfg_;
