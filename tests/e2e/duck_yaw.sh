@@ -26,5 +26,10 @@ tracked=$(echo "$replay" | grep -o 'tracked=[0-9]*' | cut -d= -f2)
 [ -n "$replay_mean" ] && [ "${tracked:-0}" -gt 100 ] || fail "tracker_replay gave no figures"
 awk -v a="$replay_mean" -v b="$live_mean" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d < 0.3)}' \
   || fail "the replay's mean error $replay_mean deg is not the live tracker's $live_mean deg"
+# Told another object than the log's, it renders nothing and says so (exit 3), after its figures line.
+"$build/bin/tracker_replay" --log "$out/run.lcmlog" --object cube > "$out/wrong.txt" 2>&1
+wrong_rc=$?
+[ $wrong_rc -eq 3 ] && grep -q "could be rendered" "$out/wrong.txt" \
+  || fail "tracker_replay --object cube on a duck log exited $wrong_rc: $(tail -n 2 "$out/wrong.txt")"
 rm -rf "$out"
 echo "e2e: success"

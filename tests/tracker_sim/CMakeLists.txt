@@ -28,3 +28,8 @@ if(TARGET tracker_sim)
   gtest_discover_tests(test_tracker_sim_process PROPERTIES LABELS tracker_sim RUN_SERIAL TRUE TIMEOUT 60
                        DISCOVERY_TIMEOUT 30)
 endif()
+if(TARGET tracker_replay)
+  add_test(NAME tracker_replay.refuses_bad_input
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_bad_input.sh $<TARGET_FILE:tracker_replay>)
+  set_tests_properties(tracker_replay.refuses_bad_input PROPERTIES LABELS tracker_sim TIMEOUT 60)
+endif()

@@ -10,7 +10,8 @@
 //
 // Last line, exactly:
 //   frames=N tracked=M mean_deg=A p95_deg=B max_deg=C mean_mm=D p95_mm=E lost=L live_mean_deg=F live_max_deg=G
-// Exit code: 0 ran, 2 bad flags or unusable mesh, 3 unreadable log or no SIM_TRUTH in it.
+// Exit code: 0 ran, 2 bad flags or unusable mesh, 3 unreadable log, no SIM_TRUTH in it or none that could be
+// rendered (another object's, say: the figures line is still printed).
 #include "fg/common/channels.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/validate.hpp"
@@ -138,6 +139,7 @@ int do_main(int argc, char** argv) {
   int64_t next_tick = std::numeric_limits<int64_t>::min();
   int64_t first_utime = -1;
   int64_t skipped = 0, rejected = 0;
+  std::string last_reject;
   std::vector<double> err_deg, err_mm, live_deg;
   // Truth orientations by time, to score the live OBJECT_POSE estimates (capture time = the truth's time in
   // lockstep; in real time the nearest sample within 3 ms).
@@ -194,9 +196,11 @@ int do_main(int argc, char** argv) {
     if (t.utime < next_tick) continue;
     while (next_tick <= t.utime) next_tick += period_us;
     if (!node->on_frame(t.utime, &t, 0.0, /*lockstep=*/true)) {
-      ++rejected;
-      std::cerr << "tracker_replay: frame at " << (t.utime - first_utime) * 1e-6 << " s: " << node->last_error()
-                << "\n";
+      if (++rejected <= 5) {
+        std::cerr << "tracker_replay: frame at " << (t.utime - first_utime) * 1e-6 << " s: " << node->last_error()
+                  << (rejected == 5 ? " (further rejections only counted)" : "") << "\n";
+      }
+      last_reject = node->last_error();
       continue;
     }
     const auto& r = node->last_result();
@@ -248,6 +252,10 @@ int do_main(int argc, char** argv) {
               max_of(err_deg), mean(err_mm), percentile(err_mm, 0.95), static_cast<long long>(lost), mean(live_deg),
               max_of(live_deg));
   std::fflush(stdout);
+  if (c.frames == 0) {
+    std::cerr << "tracker_replay: no frame of '" << log_path << "' could be rendered: " << last_reject << "\n";
+    return 3;
+  }
   return 0;
 }
 
