@@ -4,6 +4,7 @@
 //   median_mm=A median_deg=B p95_mm=C p95_deg=D mean_ms=E lost=F
 // Times are CPU time of the one thread doing render + estimate (mean_ms), wall time printed alongside.
 // Exit code: 0 ran (figures printed), 2 bad flags or unusable mesh.
+#include "figures.hpp"
 #include "fg/tracker_sim/eval_scene.hpp"
 #include "fg/tracker_sim/objects.hpp"
 #include "fg/tracker_sim/synthetic_camera.hpp"
@@ -35,21 +36,8 @@ double thread_cpu_ms() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double idx = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<size_t>(std::floor(idx));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
+using fg::tracker_sim::figures::mean;
+using fg::tracker_sim::figures::percentile;
 
 // Draws the estimated pose's axes (x red, y green, z blue, 3 cm) on a colour image.
 void draw_axes(cv::Mat3b& img, const fg::tracker_sim::PinholeCamera& cam, const Eigen::Isometry3d& T_C_O) {

@@ -12,6 +12,7 @@
 //   frames=N tracked=M mean_deg=A p95_deg=B max_deg=C mean_mm=D p95_mm=E lost=L live_mean_deg=F live_max_deg=G
 // Exit code: 0 ran, 2 bad flags or unusable mesh, 3 unreadable log, no SIM_TRUTH in it or none that could be
 // rendered (another object's, say: the figures line is still printed).
+#include "figures.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/validate.hpp"
@@ -37,25 +38,9 @@
 
 namespace {
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double idx = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<size_t>(std::floor(idx));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
-double max_of(const std::vector<double>& v) {
-  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : *std::max_element(v.begin(), v.end());
-}
+using fg::tracker_sim::figures::max_of;
+using fg::tracker_sim::figures::mean;
+using fg::tracker_sim::figures::percentile;
 
 // The estimate's rotation error as a rotation vector in the hand frame (R_est R_true^T), deg: which axis
 // the error is about (a yaw bias shows in z).
