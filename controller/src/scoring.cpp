@@ -206,6 +206,21 @@ bool write_trajectory_csv(const Score& s, const std::string& csv_path) {
   return static_cast<bool>(f);
 }
 
+std::vector<double> nice_ticks(double lo, double hi, int target, int* decimals) {
+  std::vector<double> out;
+  if (decimals != nullptr) *decimals = 0;
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo) || target < 1) return out;
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double r = raw / mag;  // 1..10: the round step nearest it
+  const double step = (r < 1.5 ? 1.0 : r < 3.0 ? 2.0 : r < 7.0 ? 5.0 : 10.0) * mag;
+  if (decimals != nullptr) *decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
+    out.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);  // no "-0"
+  }
+  return out;
+}
+
 bool plot_trajectory(const Score& s, const std::string& png_path, const std::string& title) {
   const int W = 1400, H = 930, left = 90, right = 30, top = 50, gap = 60;
   const int panel_h = (H - top - gap - 80) / 2;
@@ -262,10 +277,10 @@ bool plot_trajectory(const Score& s, const std::string& png_path, const std::str
       cv::rectangle(img, {X(s.samples[i - 1].t), y0}, {X(s.samples[i].t) + 1, y1}, c, cv::FILLED);
     }
     cv::rectangle(img, {x0, y0}, {x1, y1}, {0, 0, 0}, 1);
-    for (int k = 0; k <= 4; ++k) {
-      const double v = lo + (hi - lo) * k / 4.0;
+    int vdec = 0;
+    for (const double v : nice_ticks(lo, hi, 5, &vdec)) {
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.0f", v);
+      std::snprintf(buf, sizeof buf, "%.*f", vdec, v);
       cv::line(img, {x0, Y(v)}, {x1, Y(v)}, {225, 225, 225}, 1);
       cv::putText(img, buf, {8, Y(v) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
     }
@@ -281,10 +296,11 @@ bool plot_trajectory(const Score& s, const std::string& png_path, const std::str
       cv::putText(img, names[k], {x1 - 260 + 85 * k, y0 + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colours[k], 2,
                   cv::LINE_AA);
     }
-    for (int k = 0; k <= 10; ++k) {
-      const double t = t_end * k / 10.0;
+    int tdec = 0;
+    for (const double t : nice_ticks(0.0, t_end, 10, &tdec)) {
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.0f s", t);
+      std::snprintf(buf, sizeof buf, "%.*f s", tdec, t);
+      cv::line(img, {X(t), y1}, {X(t), y1 + 4}, {0, 0, 0}, 1);
       cv::putText(img, buf, {X(t) - 15, y1 + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
     }
   };

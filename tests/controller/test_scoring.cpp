@@ -191,4 +191,23 @@ TEST(Scoring, AMissingLogIsAClearError) {
                std::runtime_error);
 }
 
+
+// The plot's axis ticks are round numbers with the digits their labels need: a 3.2 s run was labelled
+// "0 s 0 s 1 s 1 s 1 s 2 s ..." (tenths of the span, rounded to seconds).
+TEST(Scoring, PlotTicksAreRoundNumbers) {
+  int dec = -1;
+  EXPECT_EQ(controller::nice_ticks(0.0, 3.2, 10, &dec), (std::vector<double>{0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0}));
+  EXPECT_EQ(dec, 1);
+  EXPECT_EQ(controller::nice_ticks(-5.2, 28.1, 5, &dec), (std::vector<double>{-5.0, 0.0, 5.0, 10.0, 15.0, 20.0, 25.0}));
+  EXPECT_EQ(dec, 0);
+  const auto small = controller::nice_ticks(-0.013, 0.012, 5, &dec);
+  ASSERT_EQ(small.size(), 5u);
+  EXPECT_DOUBLE_EQ(small.front(), -0.01);
+  EXPECT_EQ(small[2], 0.0);
+  EXPECT_EQ(dec, 3);
+  EXPECT_EQ(controller::nice_ticks(0.0, 205.0, 10, &dec).size(), 11u);  // every 20 s
+  EXPECT_TRUE(controller::nice_ticks(1.0, 1.0, 5, &dec).empty());
+  EXPECT_TRUE(controller::nice_ticks(0.0, std::nan(""), 5, &dec).empty());
+}
+
 }  // namespace

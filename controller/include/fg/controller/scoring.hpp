@@ -58,6 +58,11 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals);
 // Writes a PNG of roll/pitch/yaw (deg) and x/y/z (mm) against time, truth solid and estimate dotted, the
 // active mode shaded (as the paper's Fig. 8). Returns false if it could not write.
 bool plot_trajectory(const Score& s, const std::string& png_path, const std::string& title);
+
+// Axis ticks for a plot: the multiples of a round step (1, 2 or 5 times a power of ten) within [lo, hi], about
+// target of them, and in *decimals the digits after the point their labels need. Empty for a span that is
+// not finite and positive.
+std::vector<double> nice_ticks(double lo, double hi, int target, int* decimals);
 bool write_trajectory_csv(const Score& s, const std::string& csv_path);
 
 }  // namespace fg::controller
