@@ -128,6 +128,8 @@ void write_result(const std::string& out_dir, const Options& o, const controller
   j["object"] = o.object;
   j["start"] = o.start;
   j["goal"] = o.sequence.empty() ? o.goal : o.sequence;
+  // The task as given, so that score_run can rescore the run from its folder alone.
+  j["task"] = {{"goal", o.goal}, {"sequence", o.sequence}, {"position", o.position}, {"translate", o.translate}};
   j["phase"] = controller::phase_name(ctl.phase());
   j["success"] = ctl.succeeded();
   j["reason"] = ctl.succeeded() ? "goal reached" : std::string(controller::stop_reason_name(ctl.stop_reason())) +

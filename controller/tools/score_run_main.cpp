@@ -2,6 +2,7 @@
 // <out>/summary.json, <out>/trajectory.csv and <out>/trajectory.png. ./launch.sh runs it after every run.
 //
 //   score_run --log DIR/run.lcmlog --out DIR [--result DIR/controller_result.json]
+// (the result defaults to the one beside the log, and task flags not given to the task it records)
 //             [--goal B | --sequence F,A,B] [--position x,y,z | --translate 0,dy,dz] [--object cube] [--start A]
 //
 // Exit codes: 0 success (goal reached within --success-deg, no drop), 1 not a success (the summary is
@@ -27,7 +28,7 @@ int do_main(int argc, char** argv) {
   CLI::App app{"Score a run from its LCM log (simulator truth)"};
   app.add_option("--log", log_path, "the run's LCM log")->required();
   app.add_option("--out", out, "output folder")->required();
-  app.add_option("--result", result_path, "the controller's controller_result.json (optional)");
+  app.add_option("--result", result_path, "the controller's controller_result.json (default: the one beside the log)");
   app.add_option("--goal", goal, "goal face A-F or w,x,y,z");
   app.add_option("--sequence", sequence, "face sequence (overrides --goal)");
   app.add_option("--position", position, "goal position x,y,z, m");
@@ -40,6 +41,48 @@ int do_main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  // The controller's result: --result, else the one beside the log (a run folder holds both). Task flags
+  // not given default to the task it records, so a run folder is rescored as it was run.
+  if (result_path.empty()) {
+    const auto beside = std::filesystem::path(log_path).parent_path() / "controller_result.json";
+    if (std::filesystem::exists(beside)) result_path = beside.string();
+  }
+  nlohmann::json result = nlohmann::json::object();
+  if (!result_path.empty()) {
+    std::ifstream f(result_path);
+    if (f) {
+      try {
+        f >> result;
+      } catch (const std::exception& e) {
+        FG_LOG_WARN("cannot parse %s: %s", result_path.c_str(), e.what());
+      }
+    } else {
+      FG_LOG_WARN("no controller result at %s (the controller did not finish)", result_path.c_str());
+    }
+  }
+  if (!result.is_object()) result = nlohmann::json::object();
+  const auto recorded = [](const nlohmann::json& from, const char* key) {
+    return from.is_object() && from.contains(key) && from[key].is_string() ? from[key].get<std::string>()
+                                                                           : std::string();
+  };
+  if (app.count("--object") == 0 && !recorded(result, "object").empty()) object = recorded(result, "object");
+  if (app.count("--start") == 0 && !recorded(result, "start").empty()) start = recorded(result, "start");
+  const bool task_given =
+      app.count("--goal") + app.count("--sequence") + app.count("--position") + app.count("--translate") > 0;
+  if (!task_given && result.contains("task")) {
+    const nlohmann::json& task = result["task"];
+    if (!recorded(task, "goal").empty()) goal = recorded(task, "goal");
+    sequence = recorded(task, "sequence");
+    position = recorded(task, "position");
+    translate = recorded(task, "translate");
+  } else if (!task_given && !recorded(result, "goal").empty()) {
+    // A result written before it recorded "task": its "goal" is the goal or the face sequence.
+    const std::string g = recorded(result, "goal");
+    const bool faces = g.find(',') != std::string::npos && g.find_first_not_of("ABCDEF,") == std::string::npos;
+    (faces ? sequence : goal) = g;
+    FG_LOG_WARN("%s records no task: rescored against its goal %s (a translation, if any, is not known)",
+                result_path.c_str(), g.c_str());
   }
   std::vector<controller::Goal> goals;
   try {
@@ -60,19 +103,6 @@ int do_main(int argc, char** argv) {
   } catch (const std::exception& e) {
     FG_LOG_ERROR("%s", e.what());
     return 3;
-  }
-  nlohmann::json result = nlohmann::json::object();
-  if (!result_path.empty()) {
-    std::ifstream f(result_path);
-    if (f) {
-      try {
-        f >> result;
-      } catch (const std::exception& e) {
-        FG_LOG_WARN("cannot parse %s: %s", result_path.c_str(), e.what());
-      }
-    } else {
-      FG_LOG_WARN("no controller result at %s (the controller did not finish)", result_path.c_str());
-    }
   }
   const bool controller_done = result.value("success", false);
   bool all_goals = true;

@@ -22,5 +22,14 @@ max_deg=$(grep -o 'max_deg=[0-9.]*' "$out/tracker_sim.log" | tail -n 1 | cut -d=
 awk -v m="$max_deg" 'BEGIN{exit !(m < 10)}' || { echo "e2e: tracker was $max_deg deg off at worst (limit 10)"; exit 1; }
 # --trace-modes: the mode library's decisions are in the controller's log.
 grep -q "modes: .*yaw stage 0" "$out/controller.log" || { echo "e2e: no mode library trace in controller.log"; exit 1; }
+# Rescored from the run folder alone, as the README says (score_run --log DIR/run.lcmlog --out DIR), the
+# run scores as launch.sh scored it: the controller's result and the task are read from the folder (it once
+# scored the success a failure, "the controller wrote no result", and overwrote its summary.json).
+first=$(grep -o '"final_err_deg": [0-9.]*' "$out/summary.json")
+"$build/bin/score_run" --log "$out/run.lcmlog" --out "$out" > "$out/rescore.txt" 2>&1 \
+  || { cat "$out/rescore.txt"; echo "e2e: the rescore is not a success"; exit 1; }
+grep -q '"success": true' "$out/summary.json" || { echo "e2e: the rescored summary is not a success"; exit 1; }
+[ "$(grep -o '"final_err_deg": [0-9.]*' "$out/summary.json")" = "$first" ] \
+  || { echo "e2e: rescored $(grep -o '"final_err_deg": [0-9.]*' "$out/summary.json"), launch.sh scored $first"; exit 1; }
 rm -rf "$out"
 echo "e2e: success"
