@@ -274,8 +274,9 @@ fi
 # the run would otherwise only wait for it and end, 10 s later, as a silent clock. fg_perturb exits by
 # design after its last pulse (code 0).
 reported=" "
+exits=()  # NAME:CODE:first ERROR line of its log, for the summary
 report_exits() {
-  local i p n rc
+  local i p n rc err
   for i in "${!pids[@]}"; do
     p="${pids[$i]}"; n="${names[$i]}"
     [ "$p" = "$controller_pid" ] && continue
@@ -284,7 +285,10 @@ report_exits() {
     rc=0; wait "$p" 2>/dev/null || rc=$?
     reported="$reported$n "
     [ "$n" = fg_perturb ] && [ $rc -eq 0 ] && continue
-    echo "[launch] WARNING: $n exited (code $rc) while the controller runs: see $out/$n.log" | sed "s|$root/||g" >&2
+    err=$(grep -a -m 1 ' ERROR: ' "$out/$n.log" 2>/dev/null | sed 's/^.* ERROR: //' | cut -c 1-240 || true)
+    echo "[launch] WARNING: $n exited (code $rc) while the controller runs${err:+: $err}; see $out/$n.log" |
+      sed "s|$root/||g" >&2
+    exits+=("$n:$rc:$err")
   done
 }
 limit="${duration:-600}"
@@ -315,13 +319,15 @@ stop_all
 for i in "${!names[@]}"; do
   echo "[launch] ${names[$i]} log: $out/${names[$i]}.log" | sed "s|$root/||g"
 done
+exit_flags=()
+for e in "${exits[@]}"; do exit_flags+=(--exited "$e"); done
 goal_flags=(--goal "$goal")
 [ -n "$sequence" ] && goal_flags=(--sequence "$sequence")
 [ -n "$translate" ] && goal_flags+=(--translate "$translate")
 if [ -x "$bin/score_run" ] && [ -f "$out/run.lcmlog" ]; then
   echo "[launch] scoring the run from its log (simulator truth)"
   "$bin/score_run" --log "$out/run.lcmlog" --out "$out" --result "$out/controller_result.json" \
-    --object "$object" --start "$start" "${goal_flags[@]}" >"$out/score_run.log" 2>&1 || true
+    --object "$object" --start "$start" "${goal_flags[@]}" "${exit_flags[@]}" >"$out/score_run.log" 2>&1 || true
   tail -n 1 "$out/score_run.log" | sed 's/^/[launch] /'
 fi
 if [ -x "$bin/render_run" ] && [ -f "$out/run.lcmlog" ]; then

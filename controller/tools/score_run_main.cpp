@@ -37,6 +37,10 @@ int do_main(int argc, char** argv) {
   app.add_option("--start", start, "start face or w,x,y,z");
   app.add_option("--success-deg", success_deg, "largest final error of a success, deg");
   app.add_option("--sequence-deg", sequence_deg, "largest error at each goal of a sequence, deg");
+  std::vector<std::string> exited;
+  app.add_option("--exited", exited,
+                 "NAME:CODE:TEXT of a process that exited while the controller ran (launch.sh passes them): "
+                 "recorded in the summary and named in the reason of a failure");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -143,6 +147,20 @@ int do_main(int argc, char** argv) {
         reason = buf;
         break;
       }
+    }
+  }
+  // Processes that exited during the run, with their first error: a driver that could not open its port
+  // otherwise shows only as the controller's "no motor status from the driver".
+  j["process_exits"] = nlohmann::json::array();
+  for (const std::string& e : exited) {
+    const auto a = e.find(':');
+    const auto b = a == std::string::npos ? a : e.find(':', a + 1);
+    const std::string name = e.substr(0, a);
+    const std::string code = a == std::string::npos ? "" : e.substr(a + 1, b == std::string::npos ? b : b - a - 1);
+    const std::string text = b == std::string::npos ? "" : e.substr(b + 1);
+    j["process_exits"].push_back({{"process", name}, {"code", code}, {"error", text}});
+    if (!success) {
+      reason += "; " + name + " exited" + (code.empty() ? "" : " with code " + code) + (text.empty() ? "" : ": " + text);
     }
   }
   j["reason"] = reason;

@@ -26,6 +26,9 @@ echo "controller: $stop"
 hold_age=$(($(line_ms "$hold") - kill_ms))
 stop_age=$(($(line_ms "$stop") - kill_ms))
 grep -q '"reason": "stale_pose' "$out/controller_result.json" || { echo "no stale_pose reason in the result"; exit 1; }
+# launch.sh records the exit in the summary and names it in the reason (killed: code 137).
+grep -q '"process": "tracker_sim"' "$out/summary.json" && grep -q '"reason": "stale_pose.*tracker_sim exited with code 137' "$out/summary.json" \
+  || { echo "the summary does not record the tracker's exit"; grep -A8 process_exits "$out/summary.json"; exit 1; }
 # The hold stops commanding motion; the stop follows when the pose stays stale (stale_hold_ms, 1000 ms).
 if [ "$hold_age" -gt 100 ]; then echo "held $hold_age ms after the kill: more than 100 ms"; exit 1; fi
 if [ "$stop_age" -gt 1200 ]; then echo "stopped $stop_age ms after the kill: more than 1200 ms"; exit 1; fi
