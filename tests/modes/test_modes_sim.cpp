@@ -694,6 +694,28 @@ TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {
   EXPECT_GT(r.rig->sim().object_hand_contacts(), 0);
 }
 
+// A finger roll that has reached its goal but for a correction stroke, with the sphere crept up the pads
+// to where no stroke may start, ends done: it landed -91.8 deg for -90 and was failed ("crept along the
+// pads"), which stopped the whole task.
+TEST(ModesSim, AFingerRollThatReachedItsGoalIsNotFailedForTheRoomItLacks) {
+  SimRig rig(at_stack_latency(1, "sphere"));
+  ModelQExecutor ex(rig.object_model(), gait_for("sphere"));
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  ASSERT_EQ(rig.act(ex, {Mode::kRotZ, 90 * kDeg}).status, Status::kDone);
+  const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+  std::vector<std::string> trace;
+  ex.set_trace([&](const std::string& m) { trace.push_back(m); });
+  const StepResult s = rig.act(ex, {Mode::kRotX, -90 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_NEAR(relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0).x(), -90 * kDeg,
+              ex.config().finger_roll_done_band + 1 * kDeg);
+  EXPECT_FALSE(rig.sim().dropped());
+  const bool ended_in_the_band = std::any_of(trace.begin(), trace.end(), [](const std::string& m) {
+    return m.find("no room for another stroke") != std::string::npos;
+  });
+  EXPECT_TRUE(ended_in_the_band) << "the case this test is about did not arise (the roll ended otherwise)";
+}
+
 // The truck under the stack's own pose latency (the tracker publishes 35 ms after capture: 3 frames):
 // grasped and held, then a palm-stroke yaw. (Placing it by a controlled slip before the pinch ran away at
 // this latency and dropped it before the first action.)

@@ -1181,6 +1181,13 @@ bool ModelQExecutor::plan_next_finger_roll() {
     // again. Past the bounds below (a recentring that did not work) it is stopped safely, 1-2 pinching.
     const Eigen::Vector3d c = com();
     if (c.z() > axle_z_ + cfg_.finger_roll_max_rise || std::abs(c.y()) > cfg_.finger_roll_max_shift) {
+      if (cycles_ > 0 && std::abs(rem) < cfg_.finger_roll_done_band) {
+        // The roll is done but for a correction stroke it has no room for: the action ends, the object
+        // where it is (a -90 deg roll of the sphere landed -91.8 deg, 16.4 mm up, and was failed here).
+        if (trace_) trace(fmt("finger roll: %.1f deg from the goal, no room for another stroke (%.1f mm above the axle): done",
+                              rem * 180 / M_PI, 1e3 * (c.z() - axle_z_)));
+        return false;
+      }
       fail(fmt("finger roll: the object has crept along the pads (y %.1f mm, %.1f mm above the axle); stopped, "
                "1-2 pinching", 1e3 * c.y(), 1e3 * (c.z() - axle_z_)));
       return false;

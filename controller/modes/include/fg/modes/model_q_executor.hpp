@@ -274,6 +274,8 @@ struct GaitConfig {
   double finger_roll_max_difference = 0.15;  // rad of half-difference: the end of a stroke
   double finger_roll_stroke_s = 3.0;
   double finger_roll_tol = 0.02;             // rad
+  double finger_roll_done_band = 0.05;      // rad: this close to its goal, a roll with no room for another
+                                             // stroke (crept to the bounds below) ends done, not failed
   double finger_roll_min_stroke = 0.05;      // rad: cycles allowed = 3 + |roll| / this
   double finger_roll_stall = 0.01;           // rad: a stroke with less progress made none
   double finger_roll_pair_current = 0.78;    // A: 1-2 pinch while 3-4 stroke (it must hold the object in
