@@ -142,6 +142,9 @@ int do_main(int argc, char** argv) {
         ++skipped;  // malformed: counted, not fatal
         continue;
       }
+      // Scored as tracker_sim scores itself: fresh estimates while tracking (a repeated one, coasting, has
+      // an earlier estimate's capture time and is already in).
+      if (p.tracking_state != fglcm::object_pose_t::STATE_TRACKING || live_at.count(p.capture_utime) > 0) continue;
       const Eigen::Quaterniond q(p.orientation[0], p.orientation[1], p.orientation[2], p.orientation[3]);
       live_at[p.capture_utime] = q.normalized().toRotationMatrix();
     }
