@@ -89,10 +89,6 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     if (!why.empty()) throw std::invalid_argument(why);
     // Translated once its orientation is reached, and not re-oriented after (Alg. 3): the translation
     // must keep that orientation.
-    // A translation within tau_T of where the grasp leaves the object is never made.
-    auto translated = [this](const Goal& g) {
-      return g.position || (g.offset && std::hypot(g.offset->y(), g.offset->z()) * 1e3 > cfg_.tau_t_mm);
-    };
     const bool can_translate = exec_->has_mode(modes::Mode::kTransY) || exec_->has_mode(modes::Mode::kTransZ);
     for (size_t i = 0; i < goals_.size() && !can_translate; ++i) {
       if (translated(goals_[i]))
@@ -100,7 +96,7 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
                                     ") has a translation, and the object's gait has no translations");
     }
     const std::string lost = first_far_goal(
-        [this, &translated](const Goal& g, Eigen::Quaterniond* near) {
+        [this](const Goal& g, Eigen::Quaterniond* near) {
           return translated(g) ? exec_->translate_hold_distance(g.orientation, near) : 0.0;
         },
         "has a translation, which loses its orientation: the nearest orientation a translation leaves the object in");
@@ -119,8 +115,24 @@ std::string ObjectControl::unreachable_goal(const Eigen::Quaterniond& start) con
   const std::string why = first_far_goal(
       [this, &start](const Goal& g, Eigen::Quaterniond* near) { return exec_->reach_distance(start, g.orientation, near); },
       "is out of reach from the start: the nearest orientation the object's modes bring it to");
-  const std::string limits = why.empty() ? "" : exec_->reach_limits();
-  return limits.empty() ? why : why + "; " + limits;
+  if (!why.empty()) {
+    const std::string limits = exec_->reach_limits();
+    return limits.empty() ? why : why + "; " + limits;
+  }
+  if (!cfg_.refuse_unholdable_goals) return "";
+  const std::string lost = first_far_goal(
+      [this, &start](const Goal& g, Eigen::Quaterniond* near) {
+        return translated(g) ? exec_->translate_reach_distance(start, g.orientation, near) : 0.0;
+      },
+      "has a translation, which loses its orientation from this start: where the translation leaves the object "
+      "(its yaw undone)");
+  const std::string limits = lost.empty() ? "" : exec_->translate_reach_limits();
+  return limits.empty() ? lost : lost + "; " + limits;
+}
+
+bool ObjectControl::translated(const Goal& g) const {
+  // A translation within tau_T of where the grasp leaves the object is never made.
+  return g.position || (g.offset && std::hypot(g.offset->y(), g.offset->z()) * 1e3 > cfg_.tau_t_mm);
 }
 
 std::string ObjectControl::first_far_goal(

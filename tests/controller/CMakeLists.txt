@@ -34,3 +34,22 @@ if(TARGET controller)
   set_tests_properties(controller.check_task_refuses_a_tilted_start PROPERTIES LABELS controller
                        PASS_REGULAR_EXPRESSION "bad task: start .* a face down: tilted 30.0 deg")
 endif()
+
+# A translated goal past the truck's palm-back limit (its take turns the palm back, and the yaw with it:
+# 20 deg, then 5 mm of y, ended 21 deg off) is refused naming the limit; within it, and for the sphere
+# (taken as it is), accepted.
+if(TARGET controller)
+  add_test(NAME controller.check_task_refuses_a_translation_that_undoes_the_trucks_yaw
+           COMMAND controller --check-task --object truck --goal 0.9848078,0,0,0.1736482 --translate 0,0.005,0)
+  set_tests_properties(controller.check_task_refuses_a_translation_that_undoes_the_trucks_yaw PROPERTIES
+                       LABELS controller
+                       PASS_REGULAR_EXPRESSION "bad task: goal 1 .* has a translation, which loses its orientation from this start: .* 20.0 deg from it.* within 15 deg of the start's yaw")
+  add_test(NAME controller.check_task_accepts_a_translation_the_truck_keeps
+           COMMAND controller --check-task --object truck --goal 0.9961947,0,0,0.0871557 --translate 0,0.005,0)
+  set_tests_properties(controller.check_task_accepts_a_translation_the_truck_keeps PROPERTIES LABELS controller
+                       PASS_REGULAR_EXPRESSION "^task ok: object truck, 1 goal")
+  add_test(NAME controller.check_task_accepts_a_translation_of_the_yawed_sphere
+           COMMAND controller --check-task --object sphere --goal 0.9848078,0,0,0.1736482 --translate 0,0.005,0)
+  set_tests_properties(controller.check_task_accepts_a_translation_of_the_yawed_sphere PROPERTIES LABELS controller
+                       PASS_REGULAR_EXPRESSION "^task ok: object sphere, 1 goal")
+endif()

@@ -716,6 +716,24 @@ TEST(ModesSim, AFingerRollThatReachedItsGoalIsNotFailedForTheRoomItLacks) {
   EXPECT_TRUE(ended_in_the_band) << "the case this test is about did not arise (the roll ended otherwise)";
 }
 
+// A y step of the sphere with the palm turned keeps its yaw: 3-4 take it as it is (translate_palm_back
+// off). Turning the palm back first, 1-2 pinching, took the yaw with it: 20 deg, then 5 mm of y, ended
+// 21.7 deg off through the stack.
+TEST(ModesSim, TheSphereKeepsItsYawThroughATranslation) {
+  SimRig rig(at_stack_latency(4, "sphere"));
+  ModelQExecutor ex(rig.object_model(), gait_for("sphere"));
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  ASSERT_EQ(rig.act(ex, {Mode::kRotZ, 20 * kDeg}).status, Status::kDone);
+  const auto s0 = rig.sim().object_state();
+  const Eigen::Quaterniond q0 = to_eigen(s0.pose.orientation);
+  const StepResult s = rig.act(ex, {Mode::kTransY, 0.005});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  const auto s1 = rig.sim().object_state();
+  EXPECT_LT(to_eigen(s1.pose.orientation).angularDistance(q0), 5 * kDeg);
+  EXPECT_NEAR(s1.pose.position[1] - s0.pose.position[1], 0.005, 0.0025);
+  EXPECT_FALSE(rig.sim().dropped());
+}
+
 // The truck under the stack's own pose latency (the tracker publishes 35 ms after capture: 3 frames):
 // grasped and held, then a palm-stroke yaw. (Placing it by a controlled slip before the pinch ran away at
 // this latency and dropped it before the first action.)

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 976, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 984, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -114,6 +114,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("finger_roll_squeeze", &g->finger_roll_squeeze, "");
   b.add("finger_roll_recentre", &g->finger_roll_recentre, "");
   b.add("finger_roll_done_band", &g->finger_roll_done_band, "");
+  b.add("translate_palm_back", &g->translate_palm_back, "");
   b.add("finger_roll_max_rise", &g->finger_roll_max_rise, "");
   b.add("finger_roll_max_shift", &g->finger_roll_max_shift, "");
   b.add("finger_roll_current", &g->finger_roll_current, "");

@@ -458,6 +458,36 @@ double ModelQExecutor::reach_distance(const Eigen::Quaterniond& start, const Eig
   return reach.angularDistance(goal);
 }
 
+double ModelQExecutor::translate_reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
+                                                Eigen::Quaterniond* nearest) const {
+  if (object_.yaw_period > 0.0 || cfg_.can_regrasp || !cfg_.translate_palm_back) {
+    return translate_hold_distance(goal, nearest);
+  }
+  // Without yaw regrasps the palm angle at the goal is the goal's yaw from the start. A step turns the
+  // palm back to zero (1-2 pinching, the object with it) when it is turned more than palm_back_before_take:
+  // a goal within that keeps its orientation, one past it loses all of that yaw (the truck, 20 deg, ended
+  // 21 deg off after a 5 mm y step).
+  const Eigen::Quaterniond d = (goal * start.inverse()).normalized();
+  const double theta = std::remainder(2.0 * std::atan2(d.z(), d.w()), 2.0 * M_PI);
+  if (std::abs(theta) <= cfg_.palm_back_before_take) {
+    if (nearest) *nearest = goal;
+    return 0.0;
+  }
+  const Eigen::Quaterniond left =
+      (Eigen::Quaterniond(Eigen::AngleAxisd(-theta, Eigen::Vector3d::UnitZ())) * goal).normalized();
+  if (nearest) *nearest = left;
+  return left.angularDistance(goal);
+}
+
+std::string ModelQExecutor::translate_reach_limits() const {
+  if (object_.yaw_period > 0.0 || cfg_.can_regrasp || !cfg_.translate_palm_back) return translate_hold_limits();
+  return fmt("a y or z step turns the palm back to zero before 3-4 take the %s when it is turned more than %.0f deg, "
+             "and the %s's gait has no yaw regrasps: a goal with a translation must be within %.0f deg of the start's yaw",
+             object_.name.c_str(), cfg_.palm_back_before_take * 180 / M_PI, object_.name.c_str(),
+             cfg_.palm_back_before_take * 180 / M_PI);
+}
+
+
 bool ModelQExecutor::has_mode(Mode mode) const {
   if (mode == Mode::kRotX) return cfg_.can_roll;
   if (mode == Mode::kTransY || mode == Mode::kTransZ) return cfg_.can_translate;
@@ -1489,7 +1519,7 @@ bool ModelQExecutor::plan_next() {
       } else {
         stage_ = 1;
       }
-      plan_palm_back_before_take(y ? "y" : "z");
+      if (cfg_.translate_palm_back) plan_palm_back_before_take(y ? "y" : "z");
       if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
       if (plan_grasp_ == GraspState::kBoth) plan_open_pair();
       plan_servo([t] { return t; }, y ? "y: move" : "z: move", cfg_.servo_tol, false, true);

@@ -30,6 +30,7 @@ GaitConfig gait_for(const std::string& name) {
     g.finger_light_current = 0.3;
     g.finger_regrasp_squeeze = 0.03;
     g.roll_by_fingers = true;
+    g.translate_palm_back = false;
     // Its light takes grip below the cube's floor: at 0.13 A a z step stopped 2.2 mm down, at 0.06 A 3.4
     // mm; with no floor the first z -5 mm step ran away and dropped it (seed 1).
     g.slip_floor_current = 0.06;

@@ -135,6 +135,8 @@ class ObjectControl {
   // ModeExecutor::reach_distance), else why not, naming the goal and the nearest reachable orientation.
   // The task check runs it with the start it is given: a gait without rolls turns the object only about
   // hand z (the truck's, duck's and bunny's, within the palm's range).
+  // A goal with a translation must also keep its orientation through the translation from this start
+  // (ModeExecutor::translate_reach_distance: without yaw regrasps, within palm_back_before_take of its yaw).
   std::string unreachable_goal(const Eigen::Quaterniond& start) const;
 
   int8_t phase() const { return phase_; }
@@ -188,6 +190,8 @@ class ObjectControl {
   // orientation), as "goal N (LABEL) WHAT is D deg from it ...", or "".
   std::string first_far_goal(const std::function<double(const Goal&, Eigen::Quaterniond*)>& distance_to,
                              const char* what) const;
+  // Whether a goal is translated after its orientation is reached (farther than tau_T, or to a position).
+  bool translated(const Goal& g) const;
   // Where t is from T_center in y and z (x is not controlled: the Model Q cannot translate along it).
   Eigen::Vector3d off_centre(const Eigen::Vector3d& t) const;
   modes::PoseEstimate to_pose(const fglcm::object_pose_t& p) const;

@@ -104,6 +104,16 @@ class ModeExecutor {
   }
   // Why a translation ends in those orientations, in words ("" if it keeps any): said with a refusal.
   virtual std::string translate_hold_limits() const { return ""; }
+  // The same from a start (hand frame), where what a translation keeps depends on it: a gait without yaw
+  // regrasps turns the palm back to zero before 3-4 take the object for the step, and with it the yaw the
+  // palm gave it (nearest: where the translation leaves it). By default translate_hold_distance; its
+  // limits are said by translate_reach_limits.
+  virtual double translate_reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
+                                          Eigen::Quaterniond* nearest = nullptr) const {
+    (void)start;
+    return translate_hold_distance(goal, nearest);
+  }
+  virtual std::string translate_reach_limits() const { return translate_hold_limits(); }
   // Each decision of the executor as a line of text (phases ended, checks, recoveries), for a log; by
   // default none.
   virtual void set_trace(std::function<void(const std::string&)> /*trace*/) {}

@@ -83,6 +83,12 @@ struct GaitConfig {
   // slipped square), and 5 of 40 random mode sequences dropped it in a y or z step after a yaw that
   // left the palm at 40-50 deg (`--sequence "yaw:35,z:3,yaw:-45,y:3" --seed 16`). rad.
   double palm_back_before_take = 0.26;
+  // Whether a y or z step turns the palm back first (palm_back_before_take). Not for the sphere: 3-4 take
+  // it as it is, and the palm turned back with 1-2 pinching took the yaw with it (yawed 20 deg, then 5 mm
+  // of y: 21.7 deg off; without: 1.1-1.9 deg). The truck's take squares it to 3-4 either way (12-43 deg
+  // off after 15-40 deg yaws), so it keeps it and a translated goal of its must stay within the limit
+  // (translate_reach_distance).
+  bool translate_palm_back = true;
   // The goals a cube can be brought to (hold_distance): square orientations at any yaw, and rolled at
   // most this far (rad) from square about 1-2's axle. The landing band holds such a roll, but a later
   // regrasp or take squares it again, so it has to come last with only palm strokes after it, an order
@@ -348,6 +354,9 @@ class ModelQExecutor : public ModeExecutor {
   double reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
                         Eigen::Quaterniond* nearest = nullptr) const override;
   std::string reach_limits() const override;
+  double translate_reach_distance(const Eigen::Quaterniond& start, const Eigen::Quaterniond& goal,
+                                  Eigen::Quaterniond* nearest = nullptr) const override;
+  std::string translate_reach_limits() const override;
   // Rolls with can_roll, translations with can_translate; yaw always.
   bool has_mode(Mode mode) const override;
   // For a cube: cube_square_distance. A y or z step ends in 3-4's hold with the palm at zero (turned
