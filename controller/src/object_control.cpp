@@ -124,8 +124,7 @@ std::string ObjectControl::unreachable_goal(const Eigen::Quaterniond& start) con
       [this, &start](const Goal& g, Eigen::Quaterniond* near) {
         return translated(g) ? exec_->translate_reach_distance(start, g.orientation, near) : 0.0;
       },
-      "has a translation, which loses its orientation from this start: where the translation leaves the object "
-      "(its yaw undone)");
+      "has a translation, which loses its orientation from this start: where the translation leaves the object");
   const std::string limits = lost.empty() ? "" : exec_->translate_reach_limits();
   return limits.empty() ? lost : lost + "; " + limits;
 }

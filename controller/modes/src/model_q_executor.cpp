@@ -487,7 +487,6 @@ std::string ModelQExecutor::translate_reach_limits() const {
              cfg_.palm_back_before_take * 180 / M_PI);
 }
 
-
 bool ModelQExecutor::has_mode(Mode mode) const {
   if (mode == Mode::kRotX) return cfg_.can_roll;
   if (mode == Mode::kTransY || mode == Mode::kTransZ) return cfg_.can_translate;
