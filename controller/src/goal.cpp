@@ -5,34 +5,9 @@
 #include <stdexcept>
 
 #include "fg/common/cube_faces.hpp"
+#include "fg/common/parse.hpp"
 
 namespace fg::controller {
-namespace {
-
-std::vector<double> parse_numbers(const std::string& text, size_t expected, const char* what) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      throw std::invalid_argument(std::string(what) + ": '" + item + "' is not a number");
-    }
-    if (used != item.size() && item.find_first_not_of(" \t", used) != std::string::npos)
-      throw std::invalid_argument(std::string(what) + ": '" + item + "' is not a number");
-    if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + ": non-finite value");
-    out.push_back(v);
-  }
-  if (out.size() != expected)
-    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(expected) +
-                                " comma-separated numbers, got " + std::to_string(out.size()));
-  return out;
-}
-
-}  // namespace
 
 Goal parse_orientation_goal(const std::string& text, const char* what) {
   Goal g;
@@ -44,12 +19,7 @@ Goal parse_orientation_goal(const std::string& text, const char* what) {
     g.label = std::string(1, static_cast<char>('A' + *face));
     return g;
   }
-  const auto q = parse_numbers(text, 4, (std::string(what) + " orientation w,x,y,z").c_str());
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (std::fabs(n - 1.0) > 1e-3)
-    throw std::invalid_argument(std::string(what) + " orientation '" + text + "' is not a unit quaternion (norm " +
-                                std::to_string(n) + ")");
-  g.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  g.orientation = fg::parse_orientation(text, what);
   g.label = "q(" + text + ")";
   return g;
 }
@@ -68,14 +38,14 @@ std::vector<Goal> parse_face_sequence(const std::string& text) {
 }
 
 Eigen::Vector3d parse_position(const std::string& text) {
-  const auto p = parse_numbers(text, 3, "position x,y,z");
+  const auto p = fg::parse_numbers(text, 3, "position x,y,z");
   if (std::fabs(p[0]) > 0.5 || std::fabs(p[1]) > 0.5 || std::fabs(p[2]) > 0.5)
     throw std::invalid_argument("position '" + text + "' is more than 0.5 m from the palm");
   return {p[0], p[1], p[2]};
 }
 
 Eigen::Vector3d parse_translation(const std::string& text) {
-  const auto p = parse_numbers(text, 3, "translation x,y,z");
+  const auto p = fg::parse_numbers(text, 3, "translation x,y,z");
   if (p[0] != 0.0) throw std::invalid_argument("translation '" + text + "': x must be 0 (the Model Q translates in y and z only)");
   if (std::hypot(p[1], p[2]) > 0.03) throw std::invalid_argument("translation '" + text + "' is more than 30 mm");
   return {p[0], p[1], p[2]};

@@ -18,6 +18,7 @@
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
 #include "fg/common/log.hpp"
+#include "fg/common/parse.hpp"
 #include "fg/common/shutdown.hpp"
 #include "fg/common/validate.hpp"
 #include "fglcm/health_t.hpp"
@@ -31,18 +32,6 @@ struct Pulse {
   fglcm::perturbation_t msg{};
 };
 
-std::vector<double> numbers(const std::string& s) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    v.push_back(std::stod(item, &used));
-    if (used != item.size()) throw std::invalid_argument("'" + item + "' is not a number");
-  }
-  return v;
-}
-
 std::vector<Pulse> parse_schedule(const std::string& text) {
   std::vector<Pulse> out;
   std::stringstream ss(text);
@@ -53,13 +42,14 @@ std::vector<Pulse> parse_schedule(const std::string& text) {
     if (c1 == std::string::npos) throw std::invalid_argument("'" + entry + "': expected t:fx,fy,fz[:duration]");
     const auto c2 = entry.find(':', c1 + 1);
     Pulse p;
-    p.t = std::stod(entry.substr(0, c1));
-    const auto f = numbers(entry.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1));
+    p.t = parse_numbers(entry.substr(0, c1), 1, "'" + entry + "': time")[0];
+    const auto f = parse_numbers(entry.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1), 0,
+                                 "'" + entry + "': forces");
     if (f.size() != 3 && f.size() != 6) throw std::invalid_argument("'" + entry + "': 3 forces or 3 forces + 3 torques");
     for (int i = 0; i < 3; ++i) p.msg.force[i] = f[static_cast<size_t>(i)];
     if (f.size() == 6)
       for (int i = 0; i < 3; ++i) p.msg.torque[i] = f[static_cast<size_t>(3 + i)];
-    p.msg.duration = c2 == std::string::npos ? 0.2 : std::stod(entry.substr(c2 + 1));
+    p.msg.duration = c2 == std::string::npos ? 0.2 : parse_numbers(entry.substr(c2 + 1), 1, "'" + entry + "': duration")[0];
     p.msg.id = static_cast<int64_t>(out.size()) + 1;
     std::string why;
     if (!(p.t >= 0.0) || !validate(p.msg, &why))

@@ -2,6 +2,7 @@ add_executable(common_tests
   test_bus_hostile.cpp
   test_channels.cpp
   test_config.cpp
+  test_parse.cpp
   test_cube_faces.cpp
   test_lcmtypes_roundtrip.cpp
   test_validate.cpp

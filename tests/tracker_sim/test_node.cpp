@@ -202,12 +202,13 @@ TEST(StartPrior, FacesQuaternionsAndSearch) {
   EXPECT_TRUE(pos.isApprox(Eigen::Vector3d(0, 0, -0.13)));
   EXPECT_TRUE(a->translation().isApprox(pos));
   EXPECT_TRUE(a->linear().isApprox(cube_face_orientation(0).toRotationMatrix()));
-  const auto q = parse_start_prior("0,0,0,2", "0.01,0,-0.1", &pos);  // normalised: 180 deg about z
+  const auto q = parse_start_prior("0,0,0,1", "0.01,0,-0.1", &pos);  // 180 deg about z
   ASSERT_TRUE(q.has_value());
   EXPECT_NEAR(q->linear()(0, 0), -1.0, 1e-12);
   EXPECT_FALSE(parse_start_prior("search", "0,0,-0.13", &pos).has_value());
   EXPECT_TRUE(pos.isApprox(Eigen::Vector3d(0, 0, -0.13)));
-  for (const char* bad : {"Q", "1,0,0", "0,0,0,0", "1,x,0,0", "1,0,0,nan", ""}) {
+  // Not a unit quaternion: refused, as the controller refuses it for its --start (both get launch.sh's).
+  for (const char* bad : {"Q", "1,0,0", "0,0,0,0", "0,0,0,2", "1,x,0,0", "1,0,0,nan", ""}) {
     EXPECT_THROW(parse_start_prior(bad, "0,0,-0.13", &pos), std::invalid_argument) << bad;
   }
   for (const char* bad : {"0,0", "0,0,-0.13,1", "0,0,inf", "0;0;0"}) {

@@ -1,7 +1,7 @@
 // tracker_sim's per-frame logic (see tracker_node.hpp).
 #include "fg/tracker_sim/tracker_node.hpp"
 
-#include "fg/common/cube_faces.hpp"
+#include "fg/common/parse.hpp"
 #include "fg/tracker_sim/sample_writer.hpp"
 
 #include "fg/tracker_sim/truth_input.hpp"
@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -181,52 +180,16 @@ std::optional<fglcm::camera_preview_t> TrackerNode::make_preview() {
   return msg;
 }
 
-}  // namespace fg::tracker_sim
-
-namespace fg::tracker_sim {
-
-namespace {
-std::vector<double> parse_numbers(const std::string& text, const char* what) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v)) {
-      throw std::invalid_argument(std::string(what) + ": '" + text + "' is not a list of numbers");
-    }
-    out.push_back(v);
-  }
-  return out;
-}
-}  // namespace
 
 std::optional<Eigen::Isometry3d> parse_start_prior(const std::string& start, const std::string& prior_position,
                                                    Eigen::Vector3d* position_out) {
-  const std::vector<double> p = parse_numbers(prior_position, "--prior-position");
-  if (p.size() != 3) throw std::invalid_argument("--prior-position needs x,y,z");
+  const std::vector<double> p = parse_numbers(prior_position, 3, "--prior-position x,y,z");
   const Eigen::Vector3d position(p[0], p[1], p[2]);
   if (position_out != nullptr) *position_out = position;
   if (start == "search") return std::nullopt;
   Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
   prior.translation() = position;
-  if (start.size() == 1) {
-    const auto face = cube_face_index(start[0]);
-    if (!face) throw std::invalid_argument("--start: unknown face '" + start + "'");
-    prior.linear() = cube_face_orientation(*face).toRotationMatrix();
-  } else {
-    const std::vector<double> q = parse_numbers(start, "--start");
-    if (q.size() != 4) throw std::invalid_argument("--start needs a face letter, w,x,y,z or 'search'");
-    const Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
-    if (!(quat.norm() > 1e-6)) throw std::invalid_argument("--start: a zero quaternion");
-    prior.linear() = quat.normalized().toRotationMatrix();
-  }
+  prior.linear() = parse_orientation(start, "--start").toRotationMatrix();
   return prior;
 }
 

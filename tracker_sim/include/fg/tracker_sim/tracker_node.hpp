@@ -20,7 +20,8 @@ namespace fg::tracker_sim {
 class SampleWriter;
 
 // The tracker's initial prior from the command line's --start and --prior-position: a cube face letter A-F
-// (the cube convention; A is the scenes' placement) or w,x,y,z at that position, or nullopt for "search"
+// (the cube convention; A is the scenes' placement) or a unit quaternion w,x,y,z (fg::parse_orientation, as
+// the controller reads its --start) at that position, or nullopt for "search"
 // (the orientation searched from the position alone). Throws std::invalid_argument naming the bad text.
 std::optional<Eigen::Isometry3d> parse_start_prior(const std::string& start, const std::string& prior_position,
                                                    Eigen::Vector3d* position_out);
