@@ -53,6 +53,23 @@ double angle_deg(const Eigen::Matrix3d& R_est, const Eigen::Matrix3d& R_true) {
   return std::abs(Eigen::AngleAxisd(R_est.transpose() * R_true).angle()) * 180.0 / M_PI;
 }
 
+// The entry of `by_time` nearest `t` within `tol` (us), or nullptr: a live estimate and the truth sample it
+// was captured at share a time in lockstep; in real time they are a few ms apart.
+constexpr int64_t kMatchUs = 3000;  // a live estimate and a truth sample within this are the same instant
+
+const Eigen::Matrix3d* nearest(const std::map<int64_t, Eigen::Matrix3d>& by_time, int64_t t, int64_t tol) {
+  const Eigen::Matrix3d* best = nullptr;
+  int64_t best_d = tol + 1;
+  for (auto it = by_time.lower_bound(t - tol); it != by_time.end() && it->first <= t + tol; ++it) {
+    const int64_t d = std::llabs(it->first - t);
+    if (d < best_d) {
+      best_d = d;
+      best = &it->second;
+    }
+  }
+  return best;
+}
+
 int do_main(int argc, char** argv) {
   CLI::App app{"Run the pose tracker again on the scenes of a recorded stack run (its run.lcmlog) and score it"};
   std::string log_path;
@@ -209,9 +226,9 @@ int do_main(int argc, char** argv) {
       std::snprintf(line, sizeof(line), "%.4f,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,", (t.utime - first_utime) * 1e-6,
                     fg::tracker_sim::to_string(r.state), r.quality, e_deg, e_mm, axis.x(), axis.y(), axis.z());
       csv << line;
-      // The live estimate captured at this truth sample, if the log has one.
-      const auto it = live_at.find(t.utime);
-      if (it != live_at.end()) csv << angle_deg(it->second, gt.linear());
+      // The live estimate captured nearest this truth sample, within half a frame (in real time the live
+      // frames are not the replay's), against this truth.
+      if (const Eigen::Matrix3d* live = nearest(live_at, t.utime, period_us / 2)) csv << angle_deg(*live, gt.linear());
       csv << "\n";
     }
   }
@@ -221,13 +238,7 @@ int do_main(int argc, char** argv) {
   }
   // The live estimates against the truth sample they were captured at (the nearest within 3 ms).
   for (const auto& [capture, R] : live_at) {
-    auto it = truth_R.lower_bound(capture - 3000);
-    if (it == truth_R.end() || std::llabs(it->first - capture) > 3000) continue;
-    auto best = it;
-    for (; it != truth_R.end() && it->first <= capture + 3000; ++it) {
-      if (std::llabs(it->first - capture) < std::llabs(best->first - capture)) best = it;
-    }
-    live_deg.push_back(angle_deg(R, best->second));
+    if (const Eigen::Matrix3d* truth = nearest(truth_R, capture, kMatchUs)) live_deg.push_back(angle_deg(R, *truth));
   }
   if (skipped > 0) std::cerr << "tracker_replay: " << skipped << " malformed message(s) skipped\n";
   const auto& c = node->counts();
