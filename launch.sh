@@ -107,6 +107,8 @@ task_args=(--goal "$goal")
 [ -n "$gait" ] && task_args+=(--gait "$gait")
 ctl_debug=()
 [ "$trace_modes" = 1 ] && ctl_debug=(--trace_modes)
+# The words of a process's ERROR lines on stdin, without the log prefix ("HH:MM:SS.mmm [name] ERROR: "), on one line.
+error_words() { sed 's/^[0-9:.]* \[[A-Za-z0-9_]*\] ERROR: //' | tr '\n' ' ' | sed 's/ *$//'; }
 # A run refused before anything starts is still a result: summary.json says why.
 write_refusal() {  # reason
   esc() { printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g'; }
@@ -116,7 +118,7 @@ write_refusal() {  # reason
 }
 if [ -x "$bin/controller" ] && ! check=$("$bin/controller" --check-task --object "$object" --start "$start" \
     "${task_args[@]}" 2>&1); then
-  why=$(echo "$check" | sed 's/^[0-9:.]* \[controller\] ERROR: bad task: //' | tr '\n' ' ' | sed 's/ *$//')
+  why=$(echo "$check" | error_words | sed 's/^bad task: //')
   echo "launch.sh: the controller refuses this task:" >&2
   echo "  $why" >&2
   write_refusal "task refused: $why"
@@ -124,7 +126,7 @@ if [ -x "$bin/controller" ] && ! check=$("$bin/controller" --check-task --object
 fi
 # A schedule fg_perturb would refuse once started (and the lockstep run would then wait for it).
 if [ -n "$perturb" ] && [ -x "$bin/fg_perturb" ] && ! check=$("$bin/fg_perturb" --check --schedule "$perturb" 2>&1); then
-  why=$(echo "$check" | sed 's/^[0-9:.]* \[fg_perturb\] ERROR: //' | tr '\n' ' ' | sed 's/ *$//')
+  why=$(echo "$check" | error_words)
   echo "launch.sh: --perturb: $why" >&2
   write_refusal "task refused: --perturb: $why"
   exit 2
@@ -138,7 +140,7 @@ if [ -x "$bin/fg_bus_probe" ]; then
   # The probe is also the first to open the bus: a URL LCM cannot open is refused here, with its reason.
   if ! probe=$("$bin/fg_bus_probe" --lcm-url "$lcm_url" count --seconds 0.5 \
       --channel 'HAND_COMMAND|HAND_STATUS|SIM_TRUTH|SIM_CLOCK|CONTROLLER_STATUS' 2>&1); then
-    why=$(echo "$probe" | grep -v '^received=' | sed 's/^[0-9:.]* \[fg_bus_probe\] ERROR: //' | tr '\n' ' ' | sed 's/ *$//')
+    why=$(echo "$probe" | grep -v '^received=' | error_words)
     echo "launch.sh: --lcm-url: $why" >&2
     write_refusal "bus unusable: $why"
     exit 2
@@ -285,7 +287,7 @@ report_exits() {
     rc=0; wait "$p" 2>/dev/null || rc=$?
     reported="$reported$n "
     [ "$n" = fg_perturb ] && [ $rc -eq 0 ] && continue
-    err=$(grep -a -m 1 ' ERROR: ' "$out/$n.log" 2>/dev/null | sed 's/^.* ERROR: //' | cut -c 1-240 || true)
+    err=$(grep -a -m 1 ' ERROR: ' "$out/$n.log" 2>/dev/null | error_words | cut -c 1-240 || true)
     echo "[launch] WARNING: $n exited (code $rc) while the controller runs${err:+: $err}; see $out/$n.log" |
       sed "s|$root/||g" >&2
     exits+=("$n:$rc:$err")
