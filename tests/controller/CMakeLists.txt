@@ -1,4 +1,4 @@
-add_executable(controller_tests test_goal.cpp test_object_control.cpp test_scoring.cpp)
+add_executable(controller_tests test_goal.cpp test_object_control.cpp test_scoring.cpp test_run_table.cpp)
 target_link_libraries(controller_tests PRIVATE fg::controller fg::modes fg::scoring fg::planner_service GTest::gtest_main)
 gtest_discover_tests(controller_tests PROPERTIES LABELS controller DISCOVERY_TIMEOUT 30)
 
@@ -53,3 +53,14 @@ if(TARGET controller)
   set_tests_properties(controller.check_task_accepts_a_translation_of_the_yawed_sphere PROPERTIES LABELS controller
                        PASS_REGULAR_EXPRESSION "^task ok: object sphere, 1 goal")
 endif()
+
+# summarize_runs: folders without a readable summary are named, and with none readable it exits 3; a bad
+# flag exits 2.
+add_test(NAME summarize_runs.names_folders_it_cannot_read
+         COMMAND summarize_runs ${CMAKE_CURRENT_BINARY_DIR}/no_such_run_a ${CMAKE_CURRENT_BINARY_DIR}/no_such_run_b)
+set_tests_properties(summarize_runs.names_folders_it_cannot_read PROPERTIES LABELS controller
+                     PASS_REGULAR_EXPRESSION "no_such_run_b: unreadable: no summary.json.*runs=2 success=0 drops=0 unreadable=2")
+add_test(NAME summarize_runs.exit_codes
+         COMMAND sh -c "$0 /nonexistent_fg_run >/dev/null 2>&1; a=$?; $0 --no-such-flag >/dev/null 2>&1; b=$?; echo codes $a $b; [ $a = 3 ] && [ $b = 2 ]"
+                 $<TARGET_FILE:summarize_runs>)
+set_tests_properties(summarize_runs.exit_codes PROPERTIES LABELS controller)

@@ -1,6 +1,6 @@
 # The whole stack as separate processes over a real LCM bus, in lockstep, on a small rotation.
 if(TARGET sim_driver AND TARGET tracker_sim AND TARGET tracker_replay AND TARGET planner AND TARGET controller
-   AND TARGET score_run)
+   AND TARGET score_run AND TARGET summarize_runs)
   add_test(NAME e2e.small_rotation_lockstep
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_e2e.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.small_rotation_lockstep PROPERTIES LABELS e2e TIMEOUT 300 RUN_SERIAL TRUE)
@@ -16,6 +16,9 @@ if(TARGET sim_driver AND TARGET tracker_sim AND TARGET tracker_replay AND TARGET
   add_test(NAME e2e.launch_refuses_a_task_before_anything_starts
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/refused_task.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.launch_refuses_a_task_before_anything_starts PROPERTIES LABELS e2e TIMEOUT 60)
+  add_test(NAME e2e.fig11_tabulates_a_trial_per_object
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fig11_table.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.fig11_tabulates_a_trial_per_object PROPERTIES LABELS e2e TIMEOUT 200 RUN_SERIAL TRUE)
 else()
   message(STATUS "e2e: not every process is built yet; the end-to-end test is skipped")
 endif()
