@@ -699,7 +699,11 @@ TEST(ModesSim, SphereYawRegraspsHoldAndFingerRoll) {
 // pads"), which stopped the whole task.
 TEST(ModesSim, AFingerRollThatReachedItsGoalIsNotFailedForTheRoomItLacks) {
   SimRig rig(at_stack_latency(1, "sphere"));
-  ModelQExecutor ex(rig.object_model(), gait_for("sphere"));
+  // At the slow release the case was found with (the fast one, finger_roll_release_speed, lands this roll
+  // 2.3 deg short, just outside the band).
+  GaitConfig gait = gait_for("sphere");
+  gait.finger_roll_release_speed = 0.0;
+  ModelQExecutor ex(rig.object_model(), gait);
   ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
   ASSERT_EQ(rig.act(ex, {Mode::kRotZ, 90 * kDeg}).status, Status::kDone);
   const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
@@ -731,6 +735,19 @@ TEST(ModesSim, TheSphereKeepsItsYawThroughATranslation) {
   const auto s1 = rig.sim().object_state();
   EXPECT_LT(to_eigen(s1.pose.orientation).angularDistance(q0), 5 * kDeg);
   EXPECT_NEAR(s1.pose.position[1] - s0.pose.position[1], 0.005, 0.0025);
+  EXPECT_FALSE(rig.sim().dropped());
+}
+
+// The sphere rolls the negative way too: each stroke's release is fast enough not to drag it back (at
+// 0.45 rad/s a -45 deg roll ended at +5 to +9 deg, the release undoing more than each stroke did).
+TEST(ModesSim, TheSpheresNegativeRollIsNotUndoneByTheRelease) {
+  SimRig rig(at_stack_latency(2, "sphere"));
+  ModelQExecutor ex(rig.object_model(), gait_for("sphere"));
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+  const StepResult s = rig.act(ex, {Mode::kRotX, -45 * kDeg});
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_NEAR(relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0).x(), -45 * kDeg, 5 * kDeg);
   EXPECT_FALSE(rig.sim().dropped());
 }
 

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 984, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 992, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -127,6 +127,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("finger_roll_stall", &g->finger_roll_stall, "");
   b.add("finger_roll_pair_current", &g->finger_roll_pair_current, "");
   b.add("finger_roll_hold_current", &g->finger_roll_hold_current, "");
+  b.add("finger_roll_release_speed", &g->finger_roll_release_speed, "");
   b.add("rest_angular_speed", &g->rest_angular_speed, "");
   b.add("rest_linear_speed", &g->rest_linear_speed, "");
   b.add("pose_timeout_s", &g->pose_timeout_s, "");

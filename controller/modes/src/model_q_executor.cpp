@@ -1279,7 +1279,7 @@ bool ModelQExecutor::plan_next_finger_roll() {
   };
   phases_.push_back(std::move(ph));
   // Let go with the difference kept (opening the more curled finger first would drag the object back).
-  plan_release_fingers(cfg_.finger_roll_hold_current, cfg_.finger_roll_hold_current);
+  plan_release_fingers(cfg_.finger_roll_hold_current, cfg_.finger_roll_hold_current, cfg_.finger_roll_release_speed);
   Phase mark;
   mark.name = "roll: pinched";
   mark.tick = [this] {

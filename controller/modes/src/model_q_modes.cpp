@@ -30,6 +30,9 @@ GaitConfig gait_for(const std::string& name) {
     g.finger_light_current = 0.3;
     g.finger_regrasp_squeeze = 0.03;
     g.roll_by_fingers = true;
+    // A fast release keeps the stroke (at 0.45 rad/s it dragged the -90 deg rolls back to +34..-16 deg
+    // on seeds 1-6; at 2.5, 5 of 6 reached -90 and the +90 ones still did).
+    g.finger_roll_release_speed = 2.5;
     g.translate_palm_back = false;
     // Its light takes grip below the cube's floor: at 0.13 A a z step stopped 2.2 mm down, at 0.06 A 3.4
     // mm; with no floor the first z -5 mm step ran away and dropped it (seed 1).
