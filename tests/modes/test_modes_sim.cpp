@@ -751,6 +751,25 @@ TEST(ModesSim, TheSpheresNegativeRollIsNotUndoneByTheRelease) {
   EXPECT_FALSE(rig.sim().dropped());
 }
 
+// The bunny's grasp leaves it nearly upright and near the palm axis: 1-2's pinch is light, so their
+// differential does not squeeze it along the axle off its sloped flanks (at the full pinch: 31 mm along x,
+// tilted 8.5-9.2 deg, more than any yaw goal allows); a palm yaw then keeps it so.
+TEST(ModesSim, TheBunnysLightPinchLeavesItUpright) {
+  SimRig rig(at_stack_latency(3, "bunny"));
+  ModelQExecutor ex(rig.object_model(), gait_for("bunny"));
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  rig.idle(ex, 0.5);
+  auto tilt = [&] {
+    const Eigen::Quaterniond q = to_eigen(rig.sim().object_state().pose.orientation);
+    return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+  };
+  EXPECT_LT(tilt(), 4 * kDeg);
+  EXPECT_LT(std::abs(rig.sim().object_state().pose.position[0]), 0.015);
+  ASSERT_EQ(rig.act(ex, {Mode::kRotZ, 40 * kDeg}).status, Status::kDone);
+  EXPECT_LT(tilt(), 4 * kDeg);
+  EXPECT_FALSE(rig.sim().dropped());
+}
+
 // The truck under the stack's own pose latency (the tracker publishes 35 ms after capture: 3 frames):
 // grasped and held, then a palm-stroke yaw. (Placing it by a controlled slip before the pinch ran away at
 // this latency and dropped it before the first action.)

@@ -51,6 +51,11 @@ GaitConfig gait_for(const std::string& name) {
     g.can_regrasp = false;
   }
   if (name == "duck" || name == "bunny") g.can_translate = false;
+  // 1-2's differential lets a hard pinch squeeze the bunny along its axle, off its sloped flanks: at the
+  // full 0.78 A it ended 31 mm along x and tilted 8.5-9.2 deg (seeds 1-6), which no yaw takes out; at
+  // 0.4 A, 8-9 mm and 1.4-2.5 deg. 0.4 A still held it through a 1 N push down and a 0.004 N m roll
+  // push (the full pinch lost it to that push); 0.3 A tilted it less but dropped it in both.
+  if (name == "bunny") g.pair_current = 0.4;
   return g;
 }
 
