@@ -177,7 +177,7 @@ stop_all() {
     local alive=0
     for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
     [ $alive -eq 0 ] && break
-    sleep 0.1; t=$((t + 1))
+    sleep 0.1 || true; t=$((t + 1))
   done
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
@@ -295,6 +295,9 @@ report_exits() {
 }
 limit="${duration:-600}"
 t0=$(date +%s.%N)
+# A Ctrl-C at a terminal reaches every process of the group: this loop's own sleep, date and grep die of it
+# too, and under errexit that would end the script before the results are written. The loop only watches.
+set +e
 while [ $interrupted -eq 0 ]; do
   report_exits
   now=$(date +%s.%N)
@@ -315,6 +318,7 @@ while [ $interrupted -eq 0 ]; do
   fi
   sleep 1
 done
+set -e
 [ $interrupted -eq 1 ] && echo "[launch] interrupted: stopping every process"
 stop_all
 

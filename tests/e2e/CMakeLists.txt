@@ -19,6 +19,9 @@ if(TARGET sim_driver AND TARGET tracker_sim AND TARGET tracker_replay AND TARGET
   add_test(NAME e2e.fig11_tabulates_a_trial_per_object
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fig11_table.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.fig11_tabulates_a_trial_per_object PROPERTIES LABELS e2e TIMEOUT 200 RUN_SERIAL TRUE)
+  add_test(NAME e2e.a_ctrl_c_at_a_terminal_still_writes_the_results
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ctrl_c.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.a_ctrl_c_at_a_terminal_still_writes_the_results PROPERTIES LABELS e2e TIMEOUT 90 RUN_SERIAL TRUE)
 else()
   message(STATUS "e2e: not every process is built yet; the end-to-end test is skipped")
 endif()
