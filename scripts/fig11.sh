@@ -13,6 +13,7 @@
 # Each trial is a ./launch.sh run (default --clock sim) in DIR/<object>-<k>; other options go to it. The
 # table is build/bin/summarize_runs over the trials (also in DIR/fig11.txt and DIR/fig11.csv); its last
 # line is runs= success= drops= unreadable= mean_err_deg= max_err_deg= mean_plan_s= mean_total_s=.
+# Ctrl-C ends the trial under way (its results are still written) and prints the table of those run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -44,11 +45,18 @@ done
 [ -n "$out" ] || out="$here/runs/fig11-$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$out" || { echo "fig11.sh: cannot create $out" >&2; exit 2; }
 
-clock=(--clock sim) build=()
+clock=(--clock sim) do_build=1
 for a in "${rest[@]+"${rest[@]}"}"; do
   [ "$a" = "--clock" ] && clock=()
-  [ "$a" = "--no-build" ] && build=(--no-build)
+  [ "$a" = "--no-build" ] && do_build=0
 done
+if [ $do_build -eq 1 ]; then
+  echo "[fig11] installing what is missing and building, once"
+  "$here/scripts/build.sh" || { echo "fig11.sh: the build failed" >&2; exit 1; }
+fi
+# Ctrl-C stops the current trial (launch.sh writes its results) and prints the table of those run so far.
+interrupted=0
+trap 'interrupted=1' INT TERM
 
 # A uniform draw in [0, 1) from (seed, trial, k): a 64-bit mix in shell arithmetic, so the goals are the
 # same on every machine (awk's rand() differs between awk implementations).
@@ -93,13 +101,13 @@ for object in "${object_list[@]}"; do
     dir="$out/$object-$k"
     n=$(( n + 1 ))
     # shellcheck disable=SC2086  # the task options are words
-    if "$here/launch.sh" "${clock[@]}" "${build[@]+"${build[@]}"}" --object "$object" $task --seed "$s" --out "$dir" \
+    if "$here/launch.sh" "${clock[@]+"${clock[@]}"}" --no-build --object "$object" $task --seed "$s" --out "$dir" \
          "${rest[@]+"${rest[@]}"}" > "$dir.log" 2>&1; then rc=0; else rc=$?; fi
-    build=(--no-build)  # built once
     last=$(grep -E '^\[launch\] success=' "$dir.log" | tail -1 | sed 's/^\[launch\] //' | cut -d' ' -f1-2 || true)
     [ -n "$last" ] || last="exit code $rc: $(grep -E 'ERROR|error' "$dir.log" | tail -1 || true)"
     echo "[fig11] $n/$total $object seed $s${what:+ ($(echo "$what" | sed 's/^ *//'))} ${task}: $last"
     dirs+=("$dir")
+    if [ $interrupted -eq 1 ]; then echo "[fig11] interrupted: the table of the $n trials run"; break 2; fi
   done
 done
 echo

@@ -5,7 +5,8 @@
 //   summarize_runs RUN_DIR... [--csv FILE]
 //
 // A folder without a readable summary counts as a failed run and is named. Exit codes: 0 the table was
-// printed, 2 bad flags, 3 no folder held a readable summary.
+// printed, 2 bad flags or a --csv file that cannot be written (the table is still printed), 3 no folder
+// held a readable summary.
 #include <cstdio>
 #include <fstream>
 
@@ -50,10 +51,12 @@ int do_main(int argc, char** argv) {
                   r.goal.empty() ? "?" : r.goal.c_str(), r.success ? "success" : "failed", err, r.reason.c_str());
     }
   }
+  bool csv_failed = false;
   if (!csv.empty()) {
     std::ofstream f(csv);
     if (!f) {
-      FG_LOG_ERROR("cannot write %s", csv.c_str());
+      FG_LOG_ERROR("cannot write %s (the table is printed all the same)", csv.c_str());
+      csv_failed = true;
     } else {
       f << "dir,object,goal,readable,success,final_err_deg,plan_time_s,total_time_s,drops,reason\n";
       for (const auto& r : runs) {
@@ -70,7 +73,7 @@ int do_main(int argc, char** argv) {
     FG_LOG_ERROR("none of the %zu folders holds a readable summary.json", dirs.size());
     return 3;
   }
-  return 0;
+  return csv_failed ? 2 : 0;
 }
 
 }  // namespace

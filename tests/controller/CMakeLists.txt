@@ -61,6 +61,5 @@ add_test(NAME summarize_runs.names_folders_it_cannot_read
 set_tests_properties(summarize_runs.names_folders_it_cannot_read PROPERTIES LABELS controller
                      PASS_REGULAR_EXPRESSION "no_such_run_b: unreadable: no summary.json.*runs=2 success=0 drops=0 unreadable=2")
 add_test(NAME summarize_runs.exit_codes
-         COMMAND sh -c "$0 /nonexistent_fg_run >/dev/null 2>&1; a=$?; $0 --no-such-flag >/dev/null 2>&1; b=$?; echo codes $a $b; [ $a = 3 ] && [ $b = 2 ]"
-                 $<TARGET_FILE:summarize_runs>)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/summarize_runs_codes.sh $<TARGET_FILE:summarize_runs>)
 set_tests_properties(summarize_runs.exit_codes PROPERTIES LABELS controller)
