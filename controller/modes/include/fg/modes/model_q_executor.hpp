@@ -289,8 +289,8 @@ struct GaitConfig {
   double finger_roll_hold_current = 0.78;    // A: 1-2 pinch while 3-4 let go (its torsional friction keeps
                                              // the roll: with none, the release dragged it all back)
   // rad/s of the tendon sum in a finger roll's release (0: finger_release_speed). A slow release drags
-  // the object back: at 0.45 the sphere's -90 deg rolls ended at +34, +7 and +5 deg (seeds 1-3), at 2.5
-  // three of four reached -90 (mode_characterize --sequence roll:-90).
+  // the object back: at 0.45 the sphere's -90 deg rolls from the grasp ended at +34 to -16 deg (seeds
+  // 1-6), at 2.5 five of six reached -90 (mode_characterize --object sphere --sequence roll:-90).
   double finger_roll_release_speed = 0.0;
   // Rest detection from the pose estimates.
   double rest_angular_speed = 0.30;      // rad/s
