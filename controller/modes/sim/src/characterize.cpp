@@ -294,11 +294,16 @@ void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
     for (int i = 0; i < 5; ++i) c.seq.emplace_back(M::kRotZ, -d90);
     blocks.push_back(c);
   }
+  // Roll: each direction from a fresh canonical grasp too. (One block of +90 x5 then -90 x5 never got to
+  // the sphere's negative rolls: its +90 rolls creep it up the pads until the second one stops, so the
+  // worse direction read 0 deg for a hand that rolls it about 90 deg either way.)
   {
-    Block b{"roll 5 x +90 then 5 x -90", {}};
+    Block b{"roll 5 x +90", {}};
     for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotX, d90);
-    for (int i = 0; i < 5; ++i) b.seq.emplace_back(M::kRotX, -d90);
     blocks.push_back(b);
+    Block c{"roll 5 x -90", {}};
+    for (int i = 0; i < 5; ++i) c.seq.emplace_back(M::kRotX, -d90);
+    blocks.push_back(c);
   }
   {
     Block b{"yaw 6 x +5 then 6 x -5 deg", {}};
