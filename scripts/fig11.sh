@@ -11,7 +11,8 @@
 #   sphere               a yaw drawn within +-90 deg, then a roll about hand x within +-90 deg;
 #   truck, duck, bunny   a yaw drawn within +-50 deg (their gaits only yaw, within the palm's range).
 # Each trial is a ./launch.sh run (default --clock sim) in DIR/<object>-<k>; other options go to it. The
-# table is build/bin/summarize_runs over the trials (also in DIR/fig11.txt and DIR/fig11.csv); its last
+# table is build/bin/summarize_runs over the trials (also in DIR/fig11.txt and DIR/fig11.csv, and each
+# trial's final error plotted per object in DIR/fig11.png); its last
 # line is runs= success= drops= unreadable= mean_err_deg= max_err_deg= mean_plan_s= mean_total_s=.
 # Ctrl-C ends the trial under way (its results are still written) and prints the table of those run.
 set -euo pipefail
@@ -24,7 +25,7 @@ while [ $# -gt 0 ]; do
     --trials|--seed|--objects|--out)
       [ $# -ge 2 ] || { echo "fig11.sh: $1 needs a value" >&2; exit 2; }
       declare "${1#--}=$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) rest+=("$1"); shift ;;
   esac
 done
@@ -111,4 +112,4 @@ for object in "${object_list[@]}"; do
   done
 done
 echo
-"$bin/summarize_runs" "${dirs[@]}" --csv "$out/fig11.csv" | tee "$out/fig11.txt"
+"$bin/summarize_runs" "${dirs[@]}" --csv "$out/fig11.csv" --png "$out/fig11.png" | tee "$out/fig11.txt"

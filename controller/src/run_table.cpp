@@ -8,6 +8,10 @@
 #include <limits>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "fg/controller/scoring.hpp"
 
 namespace fg::controller {
 namespace {
@@ -130,6 +134,90 @@ std::string run_table_last_line(const ObjectFigures& all) {
          " drops=" + std::to_string(all.drops) + " unreadable=" + std::to_string(all.unreadable) +
          " mean_err_deg=" + fixed(all.err_deg, 2) + " max_err_deg=" + fixed(all.err_max_deg, 2) +
          " mean_plan_s=" + fixed(all.plan_s, 4) + " mean_total_s=" + fixed(all.total_s, 1);
+}
+
+}  // namespace fg::controller
+
+namespace fg::controller {
+
+namespace {
+// imwrite returns false for a folder that is not there, and throws for a name it cannot encode to.
+bool write_png(const std::string& path, const cv::Mat& img) {
+  try {
+    return cv::imwrite(path, img);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+}  // namespace
+
+bool plot_runs(const std::vector<RunRecord>& runs, const std::string& png_path, const std::string& title,
+               double success_deg) {
+  std::vector<std::string> objects;
+  for (const RunRecord& r : runs) {
+    if (std::find(objects.begin(), objects.end(), r.object) == objects.end()) objects.push_back(r.object);
+  }
+  const int W = 1000, H = 640, left = 80, right = 30, top = 80, bottom = 80;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, title, {left, 36}, cv::FONT_HERSHEY_SIMPLEX, 0.75, {0, 0, 0}, 2, cv::LINE_AA);
+  if (objects.empty()) {
+    cv::putText(img, "no runs", {left, 120}, cv::FONT_HERSHEY_SIMPLEX, 0.8, {0, 0, 200}, 2);
+    return write_png(png_path, img);
+  }
+  // The scale shows the errors that matter (up to four times the limit); larger ones sit at the top.
+  double hi = 2.0 * success_deg;
+  for (const RunRecord& r : runs) {
+    if (r.readable && r.final_err_deg >= 0.0) hi = std::max(hi, std::min(r.final_err_deg * 1.1, 4.0 * success_deg));
+  }
+  const int x0 = left, x1 = W - right, y0 = top, y1 = H - bottom;
+  auto Y = [&](double v) { return y1 - static_cast<int>((y1 - y0) * std::min(v, hi) / hi); };
+  cv::rectangle(img, {x0, y0}, {x1, y1}, {0, 0, 0}, 1);
+  int dec = 0;
+  for (const double v : nice_ticks(0.0, hi, 6, &dec)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", dec, v);
+    cv::line(img, {x0, Y(v)}, {x1, Y(v)}, {225, 225, 225}, 1);
+    cv::putText(img, buf, {x0 - 45, Y(v) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  cv::putText(img, "final error, deg", {8, y0 - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::line(img, {x0, Y(success_deg)}, {x1, Y(success_deg)}, {0, 140, 255}, 2);
+  cv::putText(img, "success limit", {x1 - 120, Y(success_deg) - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 110, 220}, 1,
+              cv::LINE_AA);
+  const double col_w = static_cast<double>(x1 - x0) / static_cast<double>(objects.size());
+  for (size_t c = 0; c < objects.size(); ++c) {
+    const int cx = x0 + static_cast<int>(col_w * (static_cast<double>(c) + 0.5));
+    int n = 0, k = 0;
+    for (const RunRecord& r : runs) n += r.object == objects[c] ? 1 : 0;
+    for (const RunRecord& r : runs) {
+      if (r.object != objects[c]) continue;
+      // Spread the dots of a column across its middle half, in run order.
+      const int x = n > 1 ? cx + static_cast<int>(col_w * 0.5 * (static_cast<double>(k) / (n - 1) - 0.5)) : cx;
+      ++k;
+      const bool known = r.readable && r.final_err_deg >= 0.0;
+      const cv::Scalar colour = r.success ? cv::Scalar(60, 170, 60) : cv::Scalar(40, 40, 210);
+      if (!known || r.final_err_deg > hi) {
+        const int y = y0 + 10;
+        cv::line(img, {x - 6, y - 6}, {x + 6, y + 6}, colour, 2, cv::LINE_AA);
+        cv::line(img, {x - 6, y + 6}, {x + 6, y - 6}, colour, 2, cv::LINE_AA);
+        if (known) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.0f", r.final_err_deg);
+          cv::putText(img, buf, {x - 10, y + 24}, cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv::LINE_AA);
+        }
+      } else {
+        cv::circle(img, {x, Y(r.final_err_deg)}, 6, colour, cv::FILLED, cv::LINE_AA);
+      }
+    }
+    int s = 0;
+    for (const RunRecord& r : runs) s += r.object == objects[c] && r.success ? 1 : 0;
+    const std::string label = objects[c] + " " + std::to_string(s) + "/" + std::to_string(n);
+    int base = 0;
+    const cv::Size ts = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.6, 1, &base);
+    cv::putText(img, label, {cx - ts.width / 2, y1 + 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  cv::putText(img, "green: success, red: failure; a cross at the top: off the scale (its error written) or not known",
+              {x0, H - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {80, 80, 80}, 1, cv::LINE_AA);
+  return write_png(png_path, img);
 }
 
 }  // namespace fg::controller

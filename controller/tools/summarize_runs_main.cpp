@@ -2,10 +2,10 @@
 // then per object the successes, drops, final orientation error, planning and total time (the paper's
 // Fig. 11 table), and a last line of key=value figures over all runs.
 //
-//   summarize_runs RUN_DIR... [--csv FILE]
+//   summarize_runs RUN_DIR... [--csv FILE] [--png FILE]
 //
 // A folder without a readable summary counts as a failed run and is named. Exit codes: 0 the table was
-// printed, 2 bad flags or a --csv file that cannot be written (the table is still printed), 3 no folder
+// printed, 2 bad flags or a --csv or --png file that cannot be written (the table is still printed), 3 no folder
 // held a readable summary.
 #include <cstdio>
 #include <fstream>
@@ -27,10 +27,11 @@ std::string csv_field(const std::string& s) {
 int do_main(int argc, char** argv) {
   log::set_process_name("summarize_runs");
   std::vector<std::string> dirs;
-  std::string csv;
+  std::string csv, png;
   CLI::App app{"Summarize run folders (summary.json): successes, errors and times per object"};
   app.add_option("dirs", dirs, "run folders, each holding the summary.json launch.sh wrote")->required();
   app.add_option("--csv", csv, "also write one row per run to this CSV file");
+  app.add_option("--png", png, "also plot every run's final error per object to this PNG file");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,12 +52,12 @@ int do_main(int argc, char** argv) {
                   r.goal.empty() ? "?" : r.goal.c_str(), r.success ? "success" : "failed", err, r.reason.c_str());
     }
   }
-  bool csv_failed = false;
+  bool write_failed = false;
   if (!csv.empty()) {
     std::ofstream f(csv);
     if (!f) {
       FG_LOG_ERROR("cannot write %s (the table is printed all the same)", csv.c_str());
-      csv_failed = true;
+      write_failed = true;
     } else {
       f << "dir,object,goal,readable,success,final_err_deg,plan_time_s,total_time_s,drops,reason\n";
       for (const auto& r : runs) {
@@ -67,13 +68,20 @@ int do_main(int argc, char** argv) {
     }
   }
   const auto figures = controller::summarize_runs(runs);
+  if (!png.empty()) {
+    const std::string title = std::to_string(runs.size()) + " runs: the final orientation error of each, per object";
+    if (!controller::plot_runs(runs, png, title)) {
+      FG_LOG_ERROR("cannot write %s (the table is printed all the same)", png.c_str());
+      write_failed = true;
+    }
+  }
   std::printf("\n%s", controller::format_run_table(figures).c_str());
   std::printf("%s\n", controller::run_table_last_line(figures.back()).c_str());
   if (readable == 0) {
     FG_LOG_ERROR("none of the %zu folders holds a readable summary.json", dirs.size());
     return 3;
   }
-  return csv_failed ? 2 : 0;
+  return write_failed ? 2 : 0;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # summarize_runs' exit codes: 3 when no folder holds a readable summary, 2 for a bad flag or a --csv file
-# it cannot write (the table still printed), 0 otherwise, with the CSV written.
+# or --png file it cannot write (the table still printed), 0 otherwise, with the CSV written.
 set -u
 bin="$1"
 d=$(mktemp -d)
@@ -18,7 +18,9 @@ expect 3 "$d/nothing_here"
 expect 2 --no-such-flag
 expect 2 "$d/run" --csv "$d/no_such_dir/table.csv"
 grep -q '^runs=1 success=1 ' "$d/out" || { echo "the table was not printed with the CSV unwritable"; fail=1; }
-expect 0 "$d/run" --csv "$d/table.csv"
+expect 2 "$d/run" --png "$d/no_such_dir/runs.png"
+expect 0 "$d/run" --csv "$d/table.csv" --png "$d/runs.png"
 [ "$(wc -l < "$d/table.csv")" -eq 2 ] || { echo "the CSV has not a header and one row"; fail=1; }
-[ $fail -eq 0 ] && echo "summarize_runs exit codes: 3, 2, 2, 0 as expected"
+[ -s "$d/runs.png" ] || { echo "no PNG written"; fail=1; }
+[ $fail -eq 0 ] && echo "summarize_runs exit codes: 3, 2, 2, 2, 0 as expected"
 exit $fail

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "fg/controller/run_table.hpp"
 
 namespace {
@@ -98,6 +100,40 @@ TEST_F(RunTable, ABadSummaryIsAFailureThatSaysWhy) {
   EXPECT_EQ(f.back().successes, 0);
   EXPECT_EQ(run_table_last_line(f.back()).rfind("runs=5 success=0 drops=0 unreadable=4 mean_err_deg=nan", 0), 0u)
       << run_table_last_line(f.back());
+}
+
+// The per-run plot: a PNG of its size with a dot of the success colour where a successful run's error
+// is, and a failure off the scale marked at the top; a path it cannot write is a false, not a throw.
+TEST_F(RunTable, PlotsEachRunsErrorPerObject) {
+  RunRecord ok;
+  ok.readable = true;
+  ok.object = "cube";
+  ok.success = true;
+  ok.final_err_deg = 1.0;
+  RunRecord far = ok;
+  far.object = "sphere";
+  far.success = false;
+  far.final_err_deg = 90.0;
+  RunRecord unknown;  // unreadable
+  unknown.object = "sphere";
+  const std::string png = (root_ / "runs.png").string();
+  ASSERT_TRUE(plot_runs({ok, far, unknown}, png, "test"));
+  const cv::Mat img = cv::imread(png);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 1000);
+  EXPECT_EQ(img.rows, 640);
+  // Green (BGR 60,170,60) pixels in the cube's column, low down; red (40,40,210) near the sphere column's top.
+  auto count = [&](cv::Rect r, cv::Vec3b c) {
+    int n = 0;
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      for (int x = r.x; x < r.x + r.width; ++x) n += img.at<cv::Vec3b>(y, x) == c ? 1 : 0;
+    }
+    return n;
+  };
+  EXPECT_GT(count({80, 420, 445, 140}, {60, 170, 60}), 20);
+  EXPECT_GT(count({525, 80, 445, 40}, {40, 40, 210}), 10);
+  EXPECT_EQ(count({80, 80, 445, 480}, {40, 40, 210}), 0);  // no failure in the cube's column
+  EXPECT_FALSE(plot_runs({ok}, (root_ / "no_such_dir" / "runs.png").string(), "test"));
 }
 
 }  // namespace

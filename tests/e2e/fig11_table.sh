@@ -26,6 +26,7 @@ done
 grep -qE '^truck +1/1 ' "$out/fig11.out" || { echo "the table has no truck row with 1/1"; fail=1; }
 grep -qE '^cube +1/1 ' "$out/fig11.out" || { echo "the table has no cube row with 1/1"; fail=1; }
 [ "$(wc -l < "$out/fig11.csv")" -eq 3 ] || { echo "fig11.csv has not a header and 2 rows"; fail=1; }
+[ -s "$out/fig11.png" ] || { echo "no fig11.png"; fail=1; }
 [[ "$last" =~ ^runs=2\ success=2\ drops=0\ unreadable=0\ mean_err_deg=[0-9.]+\ max_err_deg=[0-9.]+\ mean_plan_s=[0-9.]+\ mean_total_s=[0-9.]+$ ]] ||
   { echo "last line is not the figures of 2 successful trials"; cat "$out/fig11.out"; fail=1; }
 [ $fail -eq 0 ] && rm -rf "$out"

@@ -46,4 +46,10 @@ std::string format_run_table(const std::vector<ObjectFigures>& figures);
 // mean_total_s= (over all runs; NaN figures print as nan).
 std::string run_table_last_line(const ObjectFigures& all);
 
+// A PNG of every run's final error, one column per object (in the order they first appear): a dot per run,
+// green for a success, red for a failure (a cross at the top for one whose error is not known or is off
+// the scale), the success limit as a line. Returns false if it could not write.
+bool plot_runs(const std::vector<RunRecord>& runs, const std::string& png_path, const std::string& title,
+               double success_deg = 5.0);
+
 }  // namespace fg::controller
