@@ -294,6 +294,7 @@ report_exits() {
   done
 }
 limit="${duration:-600}"
+stopped_by=""
 t0=$(date +%s.%N)
 # A Ctrl-C at a terminal reaches every process of the group: this loop's own sleep, date and grep die of it
 # too, and under errexit that would end the script before the results are written. The loop only watches.
@@ -302,7 +303,9 @@ while [ $interrupted -eq 0 ]; do
   report_exits
   now=$(date +%s.%N)
   if awk -v a="$now" -v b="$t0" -v l="$limit" 'BEGIN{exit !(a-b>=l)}'; then
-    echo "[launch] time limit of ${limit} s reached"; break
+    echo "[launch] time limit of ${limit} s reached"
+    if [ -n "$duration" ]; then stopped_by="its --duration limit of ${limit} s"; else stopped_by="its ${limit} s cap on a run"; fi
+    break
   fi
   if [ -n "$controller_pid" ] && ! kill -0 "$controller_pid" 2>/dev/null; then
     echo "[launch] controller finished"; break
@@ -327,13 +330,16 @@ for i in "${!names[@]}"; do
 done
 exit_flags=()
 for e in "${exits[@]}"; do exit_flags+=(--exited "$e"); done
+stop_flags=()
+[ -n "$stopped_by" ] && stop_flags=(--stopped-by "$stopped_by")
 goal_flags=(--goal "$goal")
 [ -n "$sequence" ] && goal_flags=(--sequence "$sequence")
 [ -n "$translate" ] && goal_flags+=(--translate "$translate")
 if [ -x "$bin/score_run" ] && [ -f "$out/run.lcmlog" ]; then
   echo "[launch] scoring the run from its log (simulator truth)"
   "$bin/score_run" --log "$out/run.lcmlog" --out "$out" --result "$out/controller_result.json" \
-    --object "$object" --start "$start" "${goal_flags[@]}" "${exit_flags[@]}" >"$out/score_run.log" 2>&1 || true
+    --object "$object" --start "$start" "${goal_flags[@]}" "${exit_flags[@]}" "${stop_flags[@]+"${stop_flags[@]}"}" \
+    >"$out/score_run.log" 2>&1 || true
   tail -n 1 "$out/score_run.log" | sed 's/^/[launch] /'
 fi
 if [ -x "$bin/render_run" ] && [ -f "$out/run.lcmlog" ]; then

@@ -4,6 +4,7 @@
 //   score_run --log DIR/run.lcmlog --out DIR [--result DIR/controller_result.json]
 // (the result defaults to the one beside the log, and task flags not given to the task it records)
 //             [--goal B | --sequence F,A,B] [--position x,y,z | --translate 0,dy,dz] [--object cube] [--start A]
+//             [--exited NAME:CODE:TEXT ...] [--stopped-by TEXT]   (launch.sh: processes that exited, its time limit)
 //
 // Exit codes: 0 success (goal reached within --success-deg, no drop), 1 not a success (the summary is
 // still written), 2 bad flags, 3 the log cannot be read.
@@ -37,6 +38,10 @@ int do_main(int argc, char** argv) {
   app.add_option("--start", start, "start face or w,x,y,z");
   app.add_option("--success-deg", success_deg, "largest final error of a success, deg");
   app.add_option("--sequence-deg", sequence_deg, "largest error at each goal of a sequence, deg");
+  std::string stopped_by;
+  app.add_option("--stopped-by", stopped_by,
+                 "why the launcher stopped the run before the controller finished (its --duration limit): named in "
+                 "the reason of a failure");
   std::vector<std::string> exited;
   app.add_option("--exited", exited,
                  "NAME:CODE:TEXT of a process that exited while the controller ran (launch.sh passes them): "
@@ -163,6 +168,7 @@ int do_main(int argc, char** argv) {
       reason += "; " + name + " exited" + (code.empty() ? "" : " with code " + code) + (text.empty() ? "" : ": " + text);
     }
   }
+  if (!success && !stopped_by.empty()) reason += "; the launcher stopped the run: " + stopped_by;
   j["reason"] = reason;
   j["goals"] = nlohmann::json::array();
   for (const auto& g : s.goals) {

@@ -22,6 +22,9 @@ if(TARGET sim_driver AND TARGET tracker_sim AND TARGET tracker_replay AND TARGET
   add_test(NAME e2e.a_ctrl_c_at_a_terminal_still_writes_the_results
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ctrl_c.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(e2e.a_ctrl_c_at_a_terminal_still_writes_the_results PROPERTIES LABELS e2e TIMEOUT 90 RUN_SERIAL TRUE)
+  add_test(NAME e2e.a_run_cut_off_by_its_duration_says_so
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/duration_limit.sh ${FG_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(e2e.a_run_cut_off_by_its_duration_says_so PROPERTIES LABELS e2e TIMEOUT 90 RUN_SERIAL TRUE)
 else()
   message(STATUS "e2e: not every process is built yet; the end-to-end test is skipped")
 endif()
