@@ -98,6 +98,9 @@ if [ "$do_build" -eq 1 ]; then "$root/scripts/build.sh"; fi
 [ -n "$out" ] || out="$root/runs/$(date -u +%Y%m%d-%H%M%S)-$object"
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
+# The results of an earlier run into the same folder go: score_run reads the controller's result and the
+# launcher's record in the summary beside the log, and must not find a stale one.
+rm -f "$out/summary.json" "$out/controller_result.json"
 # The controller checks the task first (goals, gait, whether the object can be held at the goal and can
 # rest at the start), so a task it would refuse is refused here, before anything starts. The refusal is
 # still a result: summary.json says why.

@@ -93,6 +93,29 @@ int do_main(int argc, char** argv) {
     FG_LOG_WARN("%s records no task: rescored against its goal %s (a translation, if any, is not known)",
                 result_path.c_str(), g.c_str());
   }
+  // What only the launcher knew (processes that exited, its time limit) is in the summary it had scored
+  // beside the log: a rescore without those flags keeps it, so it gives the same reason.
+  {
+    const auto beside = std::filesystem::path(log_path).parent_path() / "summary.json";
+    std::ifstream f(beside);
+    nlohmann::json previous;
+    bool read = false;
+    if (f) {
+      try {
+        f >> previous;
+        read = previous.is_object();
+      } catch (const std::exception& e) {
+        FG_LOG_WARN("cannot parse %s (the launcher's record in it is not kept): %s", beside.string().c_str(), e.what());
+      }
+    }
+    if (read && app.count("--stopped-by") == 0) stopped_by = recorded(previous, "stopped_by");
+    if (read && app.count("--exited") == 0 && previous.contains("process_exits") && previous["process_exits"].is_array()) {
+      for (const auto& e : previous["process_exits"]) {
+        if (!e.is_object()) continue;
+        exited.push_back(recorded(e, "process") + ":" + recorded(e, "code") + ":" + recorded(e, "error"));
+      }
+    }
+  }
   std::vector<controller::Goal> goals;
   try {
     goals = sequence.empty() ? std::vector<controller::Goal>{controller::parse_orientation_goal(goal)}
@@ -169,6 +192,7 @@ int do_main(int argc, char** argv) {
     }
   }
   if (!success && !stopped_by.empty()) reason += "; the launcher stopped the run: " + stopped_by;
+  if (!stopped_by.empty()) j["stopped_by"] = stopped_by;
   j["reason"] = reason;
   j["goals"] = nlohmann::json::array();
   for (const auto& g : s.goals) {
