@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fg/common/channels.hpp"
+#include "fg/common/log_event.hpp"
 #include "fg/common/geometry.hpp"
 #include "fglcm/controller_status_t.hpp"
 #include "fglcm/object_pose_t.hpp"
@@ -20,11 +21,6 @@
 namespace fg::controller {
 namespace {
 constexpr double kRad2Deg = 180.0 / M_PI;
-
-template <class Msg>
-bool decode(const lcm::LogEvent* e, Msg* m) {
-  return m->decode(e->data, 0, e->datalen) == e->datalen;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return -1.0;
@@ -60,15 +56,15 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
   for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
     if (e->channel == channels::kSimTruth) {
       fglcm::sim_truth_t m;
-      if (!decode(e, &m)) continue;
+      if (!fg::decode_exact(*e, &m)) continue;
       truth.push_back({m.utime, quat_from_wxyz(m.object_orientation), vec_from(m.object_position)});
       s.dropped = s.dropped || m.object_dropped;
     } else if (e->channel == channels::kObjectPose) {
       fglcm::object_pose_t m;
-      if (decode(e, &m) && m.tracking_state == fglcm::object_pose_t::STATE_TRACKING) poses.push_back(m);
+      if (fg::decode_exact(*e, &m) && m.tracking_state == fglcm::object_pose_t::STATE_TRACKING) poses.push_back(m);
     } else if (e->channel == channels::kControllerStatus) {
       fglcm::controller_status_t m;
-      if (decode(e, &m)) {
+      if (fg::decode_exact(*e, &m)) {
         status.push_back(m);
         if (first_status_wall == 0) first_status_wall = e->timestamp;
         last_status_wall = e->timestamp;

@@ -18,6 +18,7 @@
 
 #include "fg/common/channels.hpp"
 #include "fg/common/health.hpp"
+#include "fg/common/log_event.hpp"
 #include "fg/sim/contact_sheet.hpp"
 #include "fg/sim/hand_sim.hpp"
 #include "fg/sim/offscreen_renderer.hpp"
@@ -58,7 +59,7 @@ int do_main(int argc, char** argv) {
     for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
       if (e->channel != fg::channels::kSimTruth) continue;
       fglcm::sim_truth_t t;
-      if (t.decode(e->data, 0, e->datalen) != e->datalen) {
+      if (!fg::decode_exact(*e, &t)) {
         ++skipped;  // malformed or of another type: counted, not fatal
         continue;
       }

@@ -15,7 +15,7 @@
 #include "figures.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/health.hpp"
-#include "fg/common/validate.hpp"
+#include "fg/common/log_event.hpp"
 #include "fg/tracker_sim/objects.hpp"
 #include "fg/tracker_sim/tracker_node.hpp"
 #include "fg/tracker_sim/truth_input.hpp"
@@ -155,7 +155,7 @@ int do_main(int argc, char** argv) {
       if (e->channel != fg::channels::kObjectPose) continue;
       fglcm::object_pose_t p;
       std::string why;
-      if (p.decode(e->data, 0, e->datalen) != e->datalen || !fg::validate(p, &why)) {
+      if (!fg::decode_valid(*e, &p, &why)) {
         ++skipped;  // malformed: counted, not fatal
         continue;
       }
@@ -170,7 +170,7 @@ int do_main(int argc, char** argv) {
     if (e->channel != fg::channels::kSimTruth) continue;
     fglcm::sim_truth_t t;
     std::string why;
-    if (t.decode(e->data, 0, e->datalen) != e->datalen || !fg::validate(t, &why)) {
+    if (!fg::decode_valid(*e, &t, &why)) {
       ++skipped;  // malformed: counted, not fatal
       continue;
     }
