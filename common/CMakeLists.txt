@@ -9,6 +9,7 @@ add_library(fg_common
   src/health.cpp
   src/lockstep.cpp
   src/log.cpp
+  src/main_guard.cpp
   src/parse.cpp
   src/rate_loop.cpp
   src/realtime.cpp

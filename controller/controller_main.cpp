@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
@@ -351,11 +352,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    FG_LOG_ERROR("fatal: %s", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("controller", do_main, argc, argv, 1); }

@@ -46,7 +46,7 @@ target_link_libraries(hw_driver_bench PRIVATE fg_hw_driver fg_dxl_virtual fg::co
 
 # A stand-alone virtual servo bus (first-order plant) on a pty, for trying hw_driver without hardware.
 add_executable(virtual_servo_bus apps/virtual_servo_bus_main.cpp)
-target_link_libraries(virtual_servo_bus PRIVATE fg_dxl_virtual CLI11::CLI11)
+target_link_libraries(virtual_servo_bus PRIVATE fg_dxl_virtual fg::common CLI11::CLI11)
 
 # Long fuzzing runs of the receive path (the tests run 100,000 packets; this runs as many as asked).
 add_executable(dxl_fuzz apps/dxl_fuzz_main.cpp)

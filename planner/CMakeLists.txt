@@ -14,15 +14,15 @@ target_link_libraries(fg_planner PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanofla
 
 # Seeded completeness run over N random pairs plus the edge cases (long: not part of ctest).
 add_executable(planner_completeness tools/planner_completeness.cpp)
-target_link_libraries(planner_completeness PRIVATE fg::planner CLI11::CLI11)
+target_link_libraries(planner_completeness PRIVATE fg::planner fg::common CLI11::CLI11)
 
 # Times both variants on a case file (the issue's exact CLI and output).
 add_executable(planner_bench tools/planner_bench.cpp)
-target_link_libraries(planner_bench PRIVATE fg::planner CLI11::CLI11)
+target_link_libraries(planner_bench PRIVATE fg::planner fg::common CLI11::CLI11)
 
 # Writes seeded random case files for planner_bench.
 add_executable(planner_cases tools/planner_cases.cpp)
-target_link_libraries(planner_cases PRIVATE fg::planner CLI11::CLI11)
+target_link_libraries(planner_cases PRIVATE fg::planner fg::common CLI11::CLI11)
 
 # fg::planner_service: plan_request_t -> plan_t (validation, both algorithms, the reply); still no
 # transport, so tests drive it directly.

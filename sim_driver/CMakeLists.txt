@@ -36,7 +36,7 @@ target_link_libraries(fg_sim_assets PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
   opencv_imgcodecs PRIVATE assimp::assimp fg::common)
 
 add_executable(make_assets apps/make_assets_main.cpp)
-target_link_libraries(make_assets PRIVATE fg_sim_assets CLI11::CLI11)
+target_link_libraries(make_assets PRIVATE fg_sim_assets fg::common CLI11::CLI11)
 
 set(FG_ASSIMP_MODELS_DIR /usr/share/assimp/models CACHE PATH "Debian assimp-testmodels directory (truck, duck)")
 set(FG_BUNNY_VERSION 1.0.1)
@@ -97,5 +97,5 @@ endif()
 add_dependencies(sim_driver fg_assets)
 
 add_executable(sim_bench apps/sim_bench_main.cpp)
-target_link_libraries(sim_bench PRIVATE fg_sim CLI11::CLI11)
+target_link_libraries(sim_bench PRIVATE fg_sim fg::common CLI11::CLI11)
 add_dependencies(sim_bench fg_assets)

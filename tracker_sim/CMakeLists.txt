@@ -28,7 +28,7 @@ target_link_libraries(fg_tracker PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE ass
 target_compile_features(fg_tracker PUBLIC cxx_std_17)
 
 add_executable(tracker_eval apps/tracker_eval_main.cpp)
-target_link_libraries(tracker_eval PRIVATE fg_tracker CLI11::CLI11)
+target_link_libraries(tracker_eval PRIVATE fg_tracker fg::common CLI11::CLI11)
 
 # The simulator's generated object assets (sim_driver's make_assets) are the single source of object geometry.
 if(DEFINED FG_BUILD_DIR)

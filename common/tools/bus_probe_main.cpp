@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
@@ -73,11 +74,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    FG_LOG_ERROR("%s", e.what());
-    return 3;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("bus_probe", do_main, argc, argv, 3); }

@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
@@ -113,11 +114,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    FG_LOG_ERROR("fatal: %s", e.what());
-    return 3;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("perturb", do_main, argc, argv, 3); }

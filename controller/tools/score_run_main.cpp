@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/log.hpp"
 #include "fg/controller/object_control.hpp"
 #include "fg/controller/scoring.hpp"
@@ -219,11 +220,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    FG_LOG_ERROR("fatal: %s", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("score_run", do_main, argc, argv, 1); }

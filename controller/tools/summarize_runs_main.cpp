@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/log.hpp"
 #include "fg/controller/run_table.hpp"
 
@@ -86,11 +87,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "summarize_runs: %s\n", e.what());
-    return 3;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("summarize_runs", do_main, argc, argv, 3); }

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/hw_driver/config.hpp"
 #include "fg/hw_driver/driver_core.hpp"
 #include "fg/hw_driver/dxl/units.hpp"
@@ -223,11 +224,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hw_driver_bench: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("hw_driver_bench", do_main, argc, argv, 1); }

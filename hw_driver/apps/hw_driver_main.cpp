@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
@@ -237,11 +238,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hw_driver: unexpected error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("hw_driver", do_main, argc, argv, 1); }

@@ -9,6 +9,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/hw_driver/dxl/units.hpp"
 #include "fg/hw_driver/virtual_servo_bus.hpp"
 
@@ -71,11 +72,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "virtual_servo_bus: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("virtual_servo_bus", do_main, argc, argv, 1); }

@@ -18,6 +18,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/planner/cases.hpp"
 #include "fg/planner/fast_planner.hpp"
 #include "fg/planner/paper_planner.hpp"
@@ -120,4 +121,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("planner_bench", do_main, argc, argv, 1); }

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/planner/cases.hpp"
 
 namespace {
@@ -41,4 +42,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("planner_cases", do_main, argc, argv, 1); }

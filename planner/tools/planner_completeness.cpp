@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/planner/cases.hpp"
 #include "fg/planner/completeness.hpp"
 
@@ -84,4 +85,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("planner_completeness", do_main, argc, argv, 1); }

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/assets/object_assets.hpp"
 
 namespace {
@@ -93,4 +94,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("make_assets", do_main, argc, argv, 1); }

@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/health.hpp"
 #include "fg/common/log_event.hpp"
@@ -118,11 +119,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "render_run: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("render_run", do_main, argc, argv, 1); }

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/sim/grasp.hpp"
 #include "fg/sim/hand_sim.hpp"
 
@@ -68,4 +69,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("sim_bench", do_main, argc, argv, 3); }

@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/common/bus.hpp"
 #include "fg/common/clock.hpp"
 #include "fg/common/config.hpp"
@@ -267,4 +268,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("sim_driver", do_main, argc, argv, 3); }

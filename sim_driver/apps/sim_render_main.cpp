@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/sim/contact_sheet.hpp"
 #include "fg/sim/grasp.hpp"
 #include "fg/sim/hand_sim.hpp"
@@ -86,4 +87,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("sim_render", do_main, argc, argv, 1); }

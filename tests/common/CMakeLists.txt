@@ -5,6 +5,7 @@ add_executable(common_tests
   test_parse.cpp
   test_cube_faces.cpp
   test_lcmtypes_roundtrip.cpp
+  test_main_guard.cpp
   test_validate.cpp
 )
 target_link_libraries(common_tests PRIVATE fg::common GTest::gtest_main)

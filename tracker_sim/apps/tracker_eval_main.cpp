@@ -4,6 +4,7 @@
 //   median_mm=A median_deg=B p95_mm=C p95_deg=D mean_ms=E lost=F
 // Times are CPU time of the one thread doing render + estimate (mean_ms), wall time printed alongside.
 // Exit code: 0 ran (figures printed), 2 bad flags or unusable mesh.
+#include "fg/common/main_guard.hpp"
 #include "figures.hpp"
 #include "fg/tracker_sim/eval_scene.hpp"
 #include "fg/tracker_sim/objects.hpp"
@@ -285,11 +286,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "tracker_eval: fatal: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("tracker_eval", do_main, argc, argv, 1); }

@@ -12,6 +12,7 @@
 //   frames=N tracked=M mean_deg=A p95_deg=B max_deg=C mean_mm=D p95_mm=E lost=L live_mean_deg=F live_max_deg=G
 // Exit code: 0 ran, 2 bad flags or unusable mesh, 3 unreadable log, no SIM_TRUTH in it or none that could be
 // rendered (another object's, say: the figures line is still printed).
+#include "fg/common/main_guard.hpp"
 #include "figures.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/health.hpp"
@@ -260,11 +261,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "tracker_replay: fatal: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("tracker_replay", do_main, argc, argv, 1); }

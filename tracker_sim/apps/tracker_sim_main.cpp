@@ -8,6 +8,7 @@
 // Logs, every 5 s and at exit, its counts and a score against the truth it rendered (scoring only).
 // Exit codes: 0 stopped by a signal or the lockstep master's end, 2 bad flags or a missing/unusable mesh,
 // 3 the bus could not be opened, 1 any other failure.
+#include "fg/common/main_guard.hpp"
 #include "fg/common/bus.hpp"
 #include "fg/common/channels.hpp"
 #include "fg/common/clock.hpp"
@@ -239,11 +240,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return do_main(argc, argv);
-  } catch (const std::exception& e) {
-    FG_LOG_ERROR("fatal: %s", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return fg::guarded_main("tracker_sim", do_main, argc, argv, 1); }
