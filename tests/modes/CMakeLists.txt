@@ -23,6 +23,11 @@ if(TARGET fg_modes_sim)
            COMMAND mode_characterize --object cube --seed 1 --gait ${CMAKE_CURRENT_BINARY_DIR}/no_such_gait.json)
   set_tests_properties(modes.mode_characterize.bad_gait_file PROPERTIES LABELS modes
                        PASS_REGULAR_EXPRESSION "mode_characterize: cannot open config file .*no_such_gait.json")
+  # An --out it cannot make is said before any run (a path under a file: not even root can make it).
+  add_test(NAME modes.mode_characterize.unwritable_out
+           COMMAND mode_characterize --object cube --seed 1 --out ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt/out)
+  set_tests_properties(modes.mode_characterize.unwritable_out PROPERTIES LABELS modes TIMEOUT 10
+                       PASS_REGULAR_EXPRESSION "mode_characterize: --out: cannot make the folder .*CMakeLists.txt/out")
   add_test(NAME modes.mode_characterize.bad_sequence COMMAND mode_characterize --object cube --seed 1 --sequence "yaw:90,pitch:5")
   set_tests_properties(modes.mode_characterize.bad_sequence PROPERTIES LABELS modes
                        PASS_REGULAR_EXPRESSION "mode_characterize: --sequence: bad sequence item 'pitch:5'")

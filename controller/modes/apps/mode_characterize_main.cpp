@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fg/common/main_guard.hpp"
 #include "fg/modes/characterize.hpp"
 #include "fg/modes/gait_config_io.hpp"
 #include "fg/modes/model_q_modes.hpp"
@@ -112,6 +113,16 @@ int do_main(int argc, char** argv) {
     };
   }
 
+  // The output folder is made before the runs, so a folder it cannot write is said at once, not after
+  // minutes of measuring.
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out, ec)) {
+    std::fprintf(stderr, "mode_characterize: --out: cannot make the folder '%s'%s%s\n", out.c_str(),
+                 ec ? ": " : "", ec ? ec.message().c_str() : "");
+    return 3;
+  }
+
   fg::modes::CharacterizeResult r;
   try {
     fg::modes::RigConfig rc;
@@ -177,8 +188,6 @@ int do_main(int argc, char** argv) {
     std::printf("acceptance: %d of %d criteria met; %d stricter figure(s) short\n", met, of_issue, extra_short);
   }
 
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
   std::string why;
   bool wrote = true;
   wrote &= fg::modes::write_steps_csv(out + "/steps.csv", r.steps, &why);
@@ -187,9 +196,12 @@ int do_main(int argc, char** argv) {
     wrote &= fg::modes::write_fig7_csv(out + "/fig7.csv", r.fig7, &why);
     wrote &= fg::modes::plot_fig7(out + "/fig7.png", r.fig7, "regrasp characterization (Fig. 7), " + o.object, &why);
   }
-  if (!wrote) std::fprintf(stderr, "mode_characterize: %s\n", why.c_str());
-  std::printf("wrote %s/steps.csv %s/steps.png%s\n", out.c_str(), out.c_str(),
-              r.fig7.empty() ? "" : (" " + out + "/fig7.csv " + out + "/fig7.png").c_str());
+  if (wrote) {
+    std::printf("wrote %s/steps.csv %s/steps.png%s\n", out.c_str(), out.c_str(),
+                r.fig7.empty() ? "" : (" " + out + "/fig7.csv " + out + "/fig7.png").c_str());
+  } else {
+    std::fprintf(stderr, "mode_characterize: %s\n", why.c_str());
+  }
   const double yaw = std::min(r.yaw_pos, r.yaw_neg) / kDeg, roll = std::min(r.roll_pos, r.roll_neg) / kDeg;
   const double ytr = std::min(r.y_pos, r.y_neg) * 1e3, ztr = std::min(r.z_pos, r.z_neg) * 1e3;
   std::printf("yaw_deg=%.1f roll_deg=%.1f ytrans_mm=%.1f ztrans_mm=%.1f drops=%d rho_est=%.2f\n", yaw, roll, ytr, ztr,
@@ -200,4 +212,4 @@ int do_main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return do_main(argc, argv); }
+int main(int argc, char** argv) { return fg::guarded_main("mode_characterize", do_main, argc, argv, 3); }
