@@ -166,22 +166,43 @@ names=()
 # the run's wall time, so it is off there (the frames folder still gets a picture every 5 s).
 preview=()
 [ "$clock" = sim ] && preview=(--preview-hz 0)
+# Each process is told to stop (SIGTERM, which it handles as Ctrl-C) if launch.sh itself dies without
+# stopping it (killed with SIGKILL, a crash): left running, a lockstep stack kept its bus busy for good,
+# and on a real rig hw_driver would hold the servos with nothing commanding them. setpriv is util-linux's
+# (essential in Debian).
+pdeath=()
+command -v setpriv >/dev/null 2>&1 && pdeath=(setpriv --pdeathsig TERM --)
 start_proc() {  # name, then the command
   local name="$1"; shift
-  "$@" >"$out/$name.log" 2>&1 &
+  "${pdeath[@]}" "$@" >"$out/$name.log" 2>&1 &
   pids+=($!)
   names+=("$name")
   echo "[launch] started $name (pid $!): $*" | sed "s|$root/||g"
 }
-stop_all() {
-  for i in "${!pids[@]}"; do kill -INT "${pids[$i]}" 2>/dev/null || true; done
+stop_stage() {  # tenths of a second to wait, then the names of the processes to stop (SIGINT)
+  local tenths="$1"; shift
+  local stage=()
+  for i in "${!pids[@]}"; do
+    for n in "$@"; do
+      if [ "${names[$i]}" = "$n" ]; then kill -INT "${pids[$i]}" 2>/dev/null || true; stage+=("${pids[$i]}"); fi
+    done
+  done
   local t=0
-  while [ $t -lt 50 ]; do
+  while [ $t -lt "$tenths" ]; do
     local alive=0
-    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    for p in "${stage[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
     [ $alive -eq 0 ] && break
     sleep 0.1 || true; t=$((t + 1))
   done
+}
+# In the order a rig is shut down: what commands the hand first, then the hand's driver (hw_driver turns
+# the servos' torque off and confirms it, over the pseudo-terminal that sim_driver serves in the
+# simulated --driver hw path: stopped together, sim_driver went first and nothing was confirmed), then
+# the simulator and the logger (which records every last message).
+stop_all() {
+  stop_stage 30 controller fg_perturb planner tracker_sim
+  stop_stage 30 hw_driver
+  stop_stage 50 sim_driver lcm-logger
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
 }
