@@ -977,3 +977,51 @@ TEST(ModesSim, APushedYawSettlesAgainAndGoesOn) {
 
 }  // namespace
 }  // namespace fg::modes
+
+namespace fg::modes {
+namespace {
+
+// A push as 3-4 let go at a yaw's hand-back swings the cube far round 1-2's axle (here 0.005 N m swings it
+// 52 deg; scripts/fig9b.sh --seed 45's 0.004 N m swung it 50). The roll the controller then asks, to the
+// next square, is done by the take: 3-4's close squares the cube there. That cycle swings no more
+// (roll_done_by_take): 1-2 pinch it afresh where 3-4 hold it, and 3-4 let go. With a swing, its placement
+// lowered the cube in 3-4's hold at the slip limit for 1.8 s, where the run's next push (0.5 N down)
+// dropped it.
+TEST(ModesSim, ARollThatTheTakeHasDoneSwingsNoMore) {
+  auto run = [](uint64_t seed, double done_by_take, bool* swung, double* pushed_roll, double* rolled) {
+    SimRig rig(at_stack_latency(seed));
+    GaitConfig g;
+    g.roll_done_by_take = done_by_take;
+    ModelQExecutor ex(rig.object_model(), g);
+    EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
+    const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+    bool pushed = false;
+    rig.act(ex, {Mode::kRotZ, 90 * kDeg}, 40.0, roll_push_in(rig, "yaw: rest", 0.005, &pushed));
+    EXPECT_TRUE(pushed);
+    rig.idle(ex, 0.5);
+    const Eigen::Quaterniond q1 = to_eigen(rig.sim().object_state().pose.orientation);
+    *pushed_roll = relative_twists(q1, q0).x();
+    // The controller asks the roll to the next square ahead, from its estimate (here: truth).
+    const double ask = std::copysign(M_PI / 2, *pushed_roll) - *pushed_roll;
+    *swung = false;
+    const StepResult s = rig.act(ex, {Mode::kRotX, ask}, 40.0, [swung](const TickInfo& t) {
+      if (t.result.phase == "roll: swing") *swung = true;
+    });
+    rig.idle(ex, 0.5);
+    *rolled = relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q1).x() - ask;
+    EXPECT_FALSE(rig.sim().dropped()) << seed;
+    return s;
+  };
+  bool swung = true;
+  double pushed_roll = 0.0, miss = 0.0;
+  const StepResult s = run(2, GaitConfig{}.roll_done_by_take, &swung, &pushed_roll, &miss);
+  ASSERT_EQ(s.status, Status::kDone) << s.failure;
+  EXPECT_GT(std::abs(pushed_roll), 30 * kDeg) << "the push no longer swings the cube far: retune the test";
+  EXPECT_FALSE(swung) << "pushed " << pushed_roll / kDeg << " deg";
+  EXPECT_LT(std::abs(miss), 5 * kDeg);
+  run(2, 0.0, &swung, &pushed_roll, &miss);
+  EXPECT_TRUE(swung) << "without the check the roll no longer swings: the test shows nothing";
+}
+
+}  // namespace
+}  // namespace fg::modes

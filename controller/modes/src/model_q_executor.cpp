@@ -618,16 +618,16 @@ void ModelQExecutor::plan_close_fingers(double squeeze, double speed) {
   phases_.push_back(std::move(ph));
 }
 
-void ModelQExecutor::plan_open_pair(bool to_preapproach) {
+void ModelQExecutor::plan_open_pair(bool to_preapproach, Phase* before_open, bool take_checks) {
   // (Only with the palm at zero: 3-4's differential turns the object about the pinch axle, which lies
   // along hand x only then; the tilt is measured about hand x.)
-  if (plan_grasp_ == GraspState::kBoth && object_.yaw_period > 0.0) {
+  if (take_checks && plan_grasp_ == GraspState::kBoth && object_.yaw_period > 0.0) {
     // 3-4's moderate-friction pads, touching well above the centre of mass, cannot hold a cube tilted
     // about x: near 45 deg they wedge it down and out. While 1-2 still pinch (the axle is free in
     // torsion) 3-4 turn it square with their differential, by feedback on the measured tilt.
     plan_square_in_grip(cfg_.square_tol, cfg_.square_gain, true);
   }
-  if (plan_grasp_ == GraspState::kBoth && cfg_.take_max_depth > 0.0) {
+  if (take_checks && plan_grasp_ == GraspState::kBoth && cfg_.take_max_depth > 0.0) {
     // 3-4 are about to hold the object alone: not if it hangs so far below the axle that their pads
     // meet it near its top edges (take_max_depth). The action fails with both pairs holding.
     Phase check;
@@ -644,6 +644,7 @@ void ModelQExecutor::plan_open_pair(bool to_preapproach) {
     };
     phases_.push_back(std::move(check));
   }
+  if (before_open != nullptr && plan_grasp_ == GraspState::kBoth) phases_.push_back(std::move(*before_open));
   plan_grasp_ = plan_grasp_ == GraspState::kBoth ? GraspState::kFingers : GraspState::kOpen;
   Phase ph;
   ph.name = "1-2 open";
@@ -1035,8 +1036,45 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   cycle_q0_ = orientation();
   plan_palm_back_before_take("roll");
   if (plan_grasp_ == GraspState::kPair || plan_grasp_ == GraspState::kOpen) plan_close_fingers(cfg_.finger_squeeze);
-  // (Partly open only with the palm at zero: turning it, the pads would sweep round the object.)
-  if (plan_grasp_ == GraspState::kBoth) plan_open_pair(std::abs(palm()) <= cfg_.palm_tol);
+  Phase check;
+  if (plan_grasp_ == GraspState::kBoth && cfg_.roll_done_by_take > 0.0) {
+    check.name = "roll: done by the take?";
+    check.tick = [this] {
+      if (!have_pose()) return true;
+      const double done = twist_angle(orientation() * cycle_q0_.inverse(), Eigen::Vector3d::UnitX());
+      // The take turned it, the cycle's way, further than any landing leaves a cube off a square (only a
+      // push does), and to within the tolerance of the cycle's target.
+      const bool by_take = done * cycle_target_ > 0.0 && std::abs(done) > cfg_.landing_band &&
+                           std::abs(cycle_target_ - done) < cfg_.roll_done_by_take;
+      if (!by_take) return true;
+      if (trace_) {
+        trace(fmt("roll: the take turned the object %.1f deg of this cycle's %.1f: no swing, 1-2 pinch it afresh",
+                  done * 180 / M_PI, cycle_target_ * 180 / M_PI));
+      }
+      // 1-2 let go and pinch again where 3-4 hold it: turned in their pinch, their compliant fingers
+      // are wound up like a torsion spring, and letting 3-4 go at once sprang the cube 40 deg back.
+      phases_.erase(phases_.begin() + 1, phases_.end());
+      plan_grasp_ = GraspState::kBoth;
+      pair_loose_planned_ = false;
+      plan_open_pair(std::abs(palm()) <= cfg_.palm_tol, nullptr, false);
+      plan_close_pair(cfg_.pair_current, false);
+      plan_release_fingers(cfg_.pair_current, cfg_.pair_current);
+      plan_wait_rest("roll: rest", 0.1, 0.6);
+      Phase mark;
+      mark.name = "roll: done by the take";
+      mark.tick = [this] {
+        settled_ = false;  // as 1-2 held it, not placed under the axle: a yaw settles it first
+        return true;
+      };
+      phases_.push_back(std::move(mark));
+      return true;
+    };
+  }
+  // (Partly open only with the palm at zero: turning it, the pads would sweep round the object.) The
+  // check comes once 3-4 have squared the cube, before 1-2 let go.
+  if (plan_grasp_ == GraspState::kBoth) {
+    plan_open_pair(std::abs(palm()) <= cfg_.palm_tol, check.tick ? &check : nullptr);
+  }
   // The axle must lie along x: 3-4 hold while the palm turns back.
   if (std::abs(palm()) > cfg_.palm_tol) plan_palm([] { return 0.0; }, "roll: palm to zero");
   auto aim = [this] {

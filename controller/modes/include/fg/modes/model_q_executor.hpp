@@ -292,6 +292,15 @@ struct GaitConfig {
   // the object back: at 0.45 the sphere's -90 deg rolls from the grasp ended at +34 to -16 deg (seeds
   // 1-6), at 2.5 five of six reached -90 (mode_characterize --object sphere --sequence roll:-90).
   double finger_roll_release_speed = 0.0;
+  // A roll cycle whose take (3-4 closing and squaring the cube, 1-2 still pinching) has already turned
+  // it, the cycle's way, further than landing_band (only a push leaves a cube that far off a square) and
+  // to within this of the cycle's target swings no more: 1-2 pinch it afresh where 3-4 hold it and 3-4
+  // let go, and the roll's correction in the pinch takes out the rest (rad; 0: always swing; half the
+  // landing band). Taken over more than half the cycle's roll instead, it ended 15 deg steps that began
+  // off a square short of their aim (acceptance seed 1: 3.62 deg mean error against 2.92). A push had swung the cube 50 deg on 1-2's axle, the take
+  // squared it to where the roll was going, and the needless swing's placement lowered it in 3-4's hold
+  // at the slip limit for 1.8 s, where a 0.5 N push dropped it (scripts/fig9b.sh --seed 45).
+  double roll_done_by_take = 0.14;
   // Rest detection from the pose estimates.
   double rest_angular_speed = 0.30;      // rad/s
   double rest_linear_speed = 0.010;      // m/s
@@ -419,7 +428,9 @@ class ModelQExecutor : public ModeExecutor {
   void plan_settle();
   void plan_close_fingers(double squeeze, double speed = 0.0);  // speed 0: finger_approach_speed
   // to_preapproach: only as far as the pre-approach position (pair_open_to_preapproach), else fully.
-  void plan_open_pair(bool to_preapproach = false);
+  // before_open: a phase of the caller's, run after the take's checks, just before 1-2 let go.
+  // take_checks: 3-4 square the cube and the depth check runs first (off: they have just run).
+  void plan_open_pair(bool to_preapproach = false, Phase* before_open = nullptr, bool take_checks = true);
   // learn: the swing's light pinch and the full pinch learn their lift and stop (not the yaw hand-back's
   // lighter pinch: it lifts less, and the object sags in it as 3-4 let go).
   void plan_close_pair(double current, bool learn = true);
