@@ -984,9 +984,9 @@ namespace {
 // A push as 3-4 let go at a yaw's hand-back swings the cube far round 1-2's axle (here 0.005 N m swings it
 // 52 deg; scripts/fig9b.sh --seed 45's 0.004 N m swung it 50). The roll the controller then asks, to the
 // next square, is done by the take: 3-4's close squares the cube there. That cycle swings no more
-// (roll_done_by_take): 1-2 pinch it afresh where 3-4 hold it, and 3-4 let go. With a swing, its placement
-// lowered the cube in 3-4's hold at the slip limit for 1.8 s, where the run's next push (0.5 N down)
-// dropped it.
+// (roll_done_by_take): 1-2 pinch it afresh where 3-4 hold it, and 3-4 let go; the next yaw settles it
+// first. With a swing, its placement lowered the cube in 3-4's hold at the slip limit for 1.8 s, where the
+// run's next push (0.5 N down) dropped it.
 TEST(ModesSim, ARollThatTheTakeHasDoneSwingsNoMore) {
   auto run = [](uint64_t seed, double done_by_take, bool* swung, double* pushed_roll, double* rolled) {
     SimRig rig(at_stack_latency(seed));
@@ -1010,6 +1010,19 @@ TEST(ModesSim, ARollThatTheTakeHasDoneSwingsNoMore) {
     rig.idle(ex, 0.5);
     *rolled = relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q1).x() - ask;
     EXPECT_FALSE(rig.sim().dropped()) << seed;
+    if (done_by_take > 0.0 && !*swung) {
+      // Pinched where 3-4 held it, the cube does not hang as a swing leaves it: the next yaw settles it
+      // first (taken as from a hang, a yaw dropped it at the palm limit: scripts/fig9b.sh --seed 48).
+      bool settled = false;
+      const Eigen::Quaterniond q2 = to_eigen(rig.sim().object_state().pose.orientation);
+      const StepResult y = rig.act(ex, {Mode::kRotZ, 90 * kDeg}, 40.0, [&settled](const TickInfo& t) {
+        if (t.result.phase.rfind("settle", 0) == 0) settled = true;
+      });
+      EXPECT_EQ(y.status, Status::kDone) << y.failure;
+      EXPECT_TRUE(settled);
+      EXPECT_NEAR(relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q2).z(), 90 * kDeg, 5 * kDeg);
+      EXPECT_FALSE(rig.sim().dropped()) << seed;
+    }
     return s;
   };
   bool swung = true;

@@ -980,6 +980,7 @@ void ModelQExecutor::plan_mark_settled() {
   mark.name = "settled";
   mark.tick = [this] {
     settled_ = true;
+    settle_before_yaw_ = false;
     return true;
   };
   phases_.push_back(std::move(mark));
@@ -1025,6 +1026,7 @@ void ModelQExecutor::plan_yaw_regrasp() {
   mark.name = "yaw: regrasped";
   mark.tick = [this] {
     settled_ = true;
+    settle_before_yaw_ = false;
     ++regrasps_;
     return true;
   };
@@ -1063,7 +1065,8 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
       Phase mark;
       mark.name = "roll: done by the take";
       mark.tick = [this] {
-        settled_ = false;  // as 1-2 held it, not placed under the axle: a yaw settles it first
+        settled_ = false;
+        settle_before_yaw_ = true;  // pinched where 3-4 held it, not hanging as a swing leaves it
         return true;
       };
       phases_.push_back(std::move(mark));
@@ -1169,6 +1172,7 @@ void ModelQExecutor::plan_roll_cycle(double cycle_target) {
   swung.tick = [this] {
     ++swings_;
     settled_ = false;
+    settle_before_yaw_ = false;
     repinch_z0_ = com().z();
     // The swing is a rotation about the pinch axle: its fixed point in the y-z plane is the axle.
     const double d = twist_angle(orientation() * swing_q0_.inverse(), Eigen::Vector3d::UnitX());
@@ -1322,6 +1326,7 @@ bool ModelQExecutor::plan_next_finger_roll() {
   mark.name = "roll: pinched";
   mark.tick = [this] {
     settled_ = true;  // nothing hangs off the axle: the state yaw runs from
+    settle_before_yaw_ = false;
     return true;
   };
   phases_.push_back(std::move(mark));
@@ -1447,7 +1452,7 @@ bool ModelQExecutor::plan_next() {
       if (stage_ == 99) return false;
       const bool resettle = yaw_resettle_;
       yaw_resettle_ = false;
-      if (resettle || grasp_ != GraspState::kPair || (!settled_ && !yaw_from_hang_ok())) {
+      if (resettle || grasp_ != GraspState::kPair || (!settled_ && (settle_before_yaw_ || !yaw_from_hang_ok()))) {
         // A resettle (resettle_or_fail): 3-4 let go again if they had taken it, 1-2 turn the cube back
         // with the palm, and the settle's take squares it.
         if (resettle && grasp_ == GraspState::kBoth) plan_open_fingers(cfg_.finger_open_speed);
@@ -1566,6 +1571,7 @@ bool ModelQExecutor::plan_next() {
       mark.name = "translated";
       mark.tick = [this] {
         settled_ = false;
+        settle_before_yaw_ = false;
         return true;
       };
       phases_.push_back(std::move(mark));

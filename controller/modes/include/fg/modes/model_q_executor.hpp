@@ -539,6 +539,10 @@ class ModelQExecutor : public ModeExecutor {
   bool pair_loose_planned_ = false;
   bool loosen_needed_ = false;
   bool settled_ = false;
+  // The last roll ended pinched where 3-4 held the cube (roll_done_by_take), not hanging as a swing leaves
+  // it: the next yaw settles first (from there, a yaw taken as from a hang dropped it at the palm limit,
+  // scripts/fig9b.sh --seed 48).
+  bool settle_before_yaw_ = false;
   int yaw_resettles_ = 0;      // pushed-cube recoveries of the running yaw (regrasp_tilt_resettles)
   bool yaw_resettle_ = false;  // the next yaw stage settles first (a recovery)
   double axle_z_ = 0.0;
