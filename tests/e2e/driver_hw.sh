@@ -11,7 +11,7 @@ out=$(mktemp -d)
 port=$((30000 + ($$ + 7919) % 20000))
 export FG_BUILD_DIR="$build"
 "$root/launch.sh" --no-build --driver hw --object cube --start A --goal 0.9848078,0,0,0.1736482 --seed 4 \
-  --duration 120 --out "$out" --lcm-url "udpm://239.255.76.71:$port?ttl=0" "$@"
+  --duration 120 --out "$out" --lcm-url "udpm://239.255.76.76:$port?ttl=0" "$@"
 rc=$?
 echo "--- summary.json"; cat "$out/summary.json" 2>/dev/null || echo "(none)"
 for f in "$out"/*.log; do echo "--- $(basename "$f") (last lines)"; tail -n 12 "$f"; done

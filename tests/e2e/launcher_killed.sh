@@ -11,7 +11,7 @@ export FG_BUILD_DIR="$build"
 fail() { echo "e2e: $*"; cat "$out/launch.txt" 2>/dev/null | tail -n 20; exit 1; }
 alive() { [ -e "/proc/$1" ] && ! grep -q '^[0-9]* (.*) Z' "/proc/$1/stat" 2>/dev/null; }
 "$root/launch.sh" --no-build --clock sim --object cube --start A --goal B --seed 2 --duration 120 --out "$out" \
-  --lcm-url "udpm://239.255.76.72:$port?ttl=0" > "$out/launch.txt" 2>&1 &
+  --lcm-url "udpm://239.255.76.77:$port?ttl=0" > "$out/launch.txt" 2>&1 &
 launcher=$!
 for _ in $(seq 300); do grep -q "phase=" "$out/launch.txt" && break; sleep 0.1; done
 grep -q "phase=" "$out/launch.txt" || { kill -KILL $launcher; fail "the task never started"; }
