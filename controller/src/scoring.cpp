@@ -43,7 +43,28 @@ Eigen::Vector3d rpy_deg(const Eigen::Quaterniond& q) {
   return Eigen::Vector3d(roll, pitch, yaw) * kRad2Deg;
 }
 
+// The representative of a (deg) nearest prev, modulo 360.
+double unwrap_near(double a, double prev) { return a - 360.0 * std::round((a - prev) / 360.0); }
+
+Eigen::Vector3d unwrap_near(const Eigen::Vector3d& a, const Eigen::Vector3d& prev) {
+  return Eigen::Vector3d(unwrap_near(a.x(), prev.x()), unwrap_near(a.y(), prev.y()), unwrap_near(a.z(), prev.z()));
+}
+
+// Of the two triples that name the orientation a, the one nearest prev (each angle unwrapped).
+Eigen::Vector3d nearest_rpy(const Eigen::Vector3d& a, const Eigen::Vector3d& prev) {
+  const Eigen::Vector3d one = unwrap_near(a, prev);
+  const Eigen::Vector3d other = unwrap_near(Eigen::Vector3d(a.x() + 180.0, 180.0 - a.y(), a.z() + 180.0), prev);
+  return (other - prev).cwiseAbs().sum() < (one - prev).cwiseAbs().sum() ? other : one;
+}
+
 }  // namespace
+
+std::vector<Eigen::Vector3d> continuous_rpy_deg(const std::vector<Eigen::Quaterniond>& q) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(q.size());
+  for (const auto& r : q) out.push_back(out.empty() ? rpy_deg(r) : nearest_rpy(rpy_deg(r), out.back()));
+  return out;
+}
 
 Score score_log(const std::string& log_path, const std::vector<Goal>& goals) {
   lcm::LogFile log(log_path, "r");
@@ -227,19 +248,14 @@ bool plot_trajectory(const Score& s, const std::string& png_path, const std::str
     return cv::imwrite(png_path, img);
   }
   const double t_end = std::max(s.samples.back().t, 1e-3);
-  // Unwrapped angle series.
-  std::vector<Eigen::Vector3d> rpy(s.samples.size()), rpy_e(s.samples.size());
+  // Continuous angle series: the truth's, and each estimate as the triple nearest the truth at its sample.
+  std::vector<Eigen::Quaterniond> truth_q;
+  truth_q.reserve(s.samples.size());
+  for (const auto& p : s.samples) truth_q.push_back(p.truth_r);
+  const std::vector<Eigen::Vector3d> rpy = continuous_rpy_deg(truth_q);
+  std::vector<Eigen::Vector3d> rpy_e(s.samples.size());
   for (size_t i = 0; i < s.samples.size(); ++i) {
-    rpy[i] = rpy_deg(s.samples[i].truth_r);
-    rpy_e[i] = s.samples[i].has_estimate ? rpy_deg(s.samples[i].est_r) : rpy[i];
-    if (i > 0) {
-      for (int k = 0; k < 3; ++k) {
-        while (rpy[i][k] - rpy[i - 1][k] > 180) rpy[i][k] -= 360;
-        while (rpy[i][k] - rpy[i - 1][k] < -180) rpy[i][k] += 360;
-        while (rpy_e[i][k] - rpy[i][k] > 180) rpy_e[i][k] -= 360;
-        while (rpy_e[i][k] - rpy[i][k] < -180) rpy_e[i][k] += 360;
-      }
-    }
+    rpy_e[i] = s.samples[i].has_estimate ? nearest_rpy(rpy_deg(s.samples[i].est_r), rpy[i]) : rpy[i];
   }
   const cv::Scalar colours[3] = {{40, 40, 220}, {40, 160, 40}, {220, 90, 30}};  // BGR: x/roll red, y green, z blue
   auto panel = [&](int y0, const char* ylabel, const char* names[3], auto value, auto value_est) {

@@ -211,3 +211,37 @@ TEST(Scoring, PlotTicksAreRoundNumbers) {
 }
 
 }  // namespace
+
+namespace fg::controller {
+namespace {
+
+// Through pitch +-90 deg (a cube turned onto face B and on), the plotted roll/pitch/yaw stay continuous:
+// each sample is the triple nearest the last, not the one that jumps 180 deg in roll and yaw.
+TEST(Scoring, ThePlottedAnglesAreContinuousThroughPitchNinety) {
+  // (Not within 3 deg of 90 itself, where roll and yaw are each ill-defined: only their difference is.)
+  std::vector<Eigen::Quaterniond> q;
+  for (int i = 0; i <= 180; ++i) {
+    if (std::abs(i - 90) < 3) continue;
+    const double pitch = i * M_PI / 180.0, wobble = 0.02 * std::sin(0.7 * i);  // a little roll and yaw
+    q.emplace_back(Eigen::AngleAxisd(0.3 + wobble, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(-wobble, Eigen::Vector3d::UnitX()));
+  }
+  const std::vector<Eigen::Vector3d> a = continuous_rpy_deg(q);
+  ASSERT_EQ(a.size(), q.size());
+  double worst = 0.0;
+  for (size_t i = 1; i < a.size(); ++i) worst = std::max(worst, (a[i] - a[i - 1]).cwiseAbs().maxCoeff());
+  EXPECT_LT(worst, 10.0) << "a jump in the plotted angles";
+  EXPECT_NEAR(a.back().y(), 180.0, 1.0);  // pitch carries on past 90 (the other triple)
+  // Every triple still names its orientation.
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Eigen::Vector3d r = a[i] * M_PI / 180.0;
+    const Eigen::Quaterniond back = Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
+                                    Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                                    Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX());
+    EXPECT_LT(back.angularDistance(q[i]), 1e-6) << i;
+  }
+}
+
+}  // namespace
+}  // namespace fg::controller

@@ -59,6 +59,12 @@ Score score_log(const std::string& log_path, const std::vector<Goal>& goals);
 // active mode shaded (as the paper's Fig. 8). Returns false if it could not write.
 bool plot_trajectory(const Score& s, const std::string& png_path, const std::string& title);
 
+// Roll/pitch/yaw (deg, extrinsic X-Y-Z) of each orientation, as one continuous series for a plot: each
+// angle unwrapped from the last, and near pitch +-90 deg, of the two triples that name the orientation,
+// (r, p, y) and (r + 180, 180 - p, y + 180), the one nearer the last. Taken as it comes, a cube on face B
+// (pitch about 90) showed roll and yaw jumping 180 deg and back, though it had not moved.
+std::vector<Eigen::Vector3d> continuous_rpy_deg(const std::vector<Eigen::Quaterniond>& q);
+
 // Axis ticks for a plot: the multiples of a round step (1, 2 or 5 times a power of ten) within [lo, hi], about
 // target of them, and in *decimals the digits after the point their labels need. Empty for a span that is
 // not finite and positive.
