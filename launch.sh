@@ -198,11 +198,12 @@ stop_stage() {  # tenths of a second to wait, then the names of the processes to
 # In the order a rig is shut down: what commands the hand first, then the hand's driver (hw_driver turns
 # the servos' torque off and confirms it, over the pseudo-terminal that sim_driver serves in the
 # simulated --driver hw path: stopped together, sim_driver went first and nothing was confirmed), then
-# the simulator and the logger (which records every last message).
+# everything left: the simulator and the logger (which records every last message), and any process not
+# named above, so that each is asked to stop before the SIGKILL.
 stop_all() {
   stop_stage 30 controller fg_perturb planner tracker_sim
   stop_stage 30 hw_driver
-  stop_stage 50 sim_driver lcm-logger
+  stop_stage 50 "${names[@]}"
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
 }

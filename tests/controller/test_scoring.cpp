@@ -210,11 +210,6 @@ TEST(Scoring, PlotTicksAreRoundNumbers) {
   EXPECT_TRUE(controller::nice_ticks(0.0, std::nan(""), 5, &dec).empty());
 }
 
-}  // namespace
-
-namespace fg::controller {
-namespace {
-
 // Through pitch +-90 deg (a cube turned onto face B and on), the plotted roll/pitch/yaw stay continuous:
 // each sample is the triple nearest the last, not the one that jumps 180 deg in roll and yaw.
 TEST(Scoring, ThePlottedAnglesAreContinuousThroughPitchNinety) {
@@ -227,7 +222,7 @@ TEST(Scoring, ThePlottedAnglesAreContinuousThroughPitchNinety) {
                    Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                    Eigen::AngleAxisd(-wobble, Eigen::Vector3d::UnitX()));
   }
-  const std::vector<Eigen::Vector3d> a = continuous_rpy_deg(q);
+  const std::vector<Eigen::Vector3d> a = controller::continuous_rpy_deg(q);
   ASSERT_EQ(a.size(), q.size());
   double worst = 0.0;
   for (size_t i = 1; i < a.size(); ++i) worst = std::max(worst, (a[i] - a[i - 1]).cwiseAbs().maxCoeff());
@@ -244,4 +239,3 @@ TEST(Scoring, ThePlottedAnglesAreContinuousThroughPitchNinety) {
 }
 
 }  // namespace
-}  // namespace fg::controller

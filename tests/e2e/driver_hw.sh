@@ -6,6 +6,7 @@
 # CRC error, and hw_driver confirmed torque off on every servo as the stack stopped (stopped together,
 # sim_driver had gone first and none was confirmed).
 set -u
+. "$(dirname "$0")/e2e_lib.sh"
 root="$1"; build="$2"; shift 2
 out=$(mktemp -d)
 port=$((30000 + ($$ + 7919) % 20000))
@@ -13,8 +14,7 @@ export FG_BUILD_DIR="$build"
 "$root/launch.sh" --no-build --driver hw --object cube --start A --goal 0.9848078,0,0,0.1736482 --seed 4 \
   --duration 120 --out "$out" --lcm-url "udpm://239.255.76.76:$port?ttl=0" "$@"
 rc=$?
-echo "--- summary.json"; cat "$out/summary.json" 2>/dev/null || echo "(none)"
-for f in "$out"/*.log; do echo "--- $(basename "$f") (last lines)"; tail -n 12 "$f"; done
+e2e_show_run "$out" 12
 fail() { echo "e2e: $*"; exit 1; }
 [ $rc -eq 0 ] || fail "launch.sh exited $rc"
 grep -q '"success": true' "$out/summary.json" || fail "not a success"

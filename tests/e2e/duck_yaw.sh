@@ -3,6 +3,7 @@
 # fingers within a degree on average (with the photometric term it was 2.1-2.7 deg off and the run could end
 # 5-6 deg from the goal), and tracker_replay, run on the run's own log, reproduces the live tracker's score.
 set -u
+. "$(dirname "$0")/e2e_lib.sh"
 root="$1"; build="$2"; shift 2
 out=$(mktemp -d)
 port=$((30000 + ($$ + 7) % 20000))
@@ -10,8 +11,7 @@ export FG_BUILD_DIR="$build"
 "$root/launch.sh" --no-build --clock sim --object duck --goal 0.976296,0,0,0.216440 --seed 2 \
   --duration 120 --out "$out" --lcm-url "udpm://239.255.76.71:$port?ttl=0" "$@"
 rc=$?
-echo "--- summary.json"; cat "$out/summary.json" 2>/dev/null || echo "(none)"
-for f in "$out"/*.log; do echo "--- $(basename "$f") (last lines)"; tail -n 8 "$f"; done
+e2e_show_run "$out" 8
 fail() { echo "e2e: $*"; exit 1; }
 [ $rc -eq 0 ] || fail "launch.sh exited $rc"
 grep -q '"success": true' "$out/summary.json" || fail "not a success"

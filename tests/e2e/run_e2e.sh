@@ -4,6 +4,7 @@
 # Passes if the run's summary.json (scored from simulator truth) says success and the tracker was never
 # more than 10 deg off, and the controller logged the mode library's decisions (--trace-modes).
 set -u
+. "$(dirname "$0")/e2e_lib.sh"
 root="$1"; build="$2"; shift 2
 out=$(mktemp -d)
 port=$((30000 + $$ % 20000))
@@ -11,8 +12,7 @@ export FG_BUILD_DIR="$build"
 "$root/launch.sh" --no-build --clock sim --object cube --start A --goal 0.9848078,0,0,0.1736482 --seed 3 \
   --duration 240 --out "$out" --lcm-url "udpm://239.255.76.70:$port?ttl=0" --trace-modes "$@"
 rc=$?
-echo "--- summary.json"; cat "$out/summary.json" 2>/dev/null || echo "(none)"
-for f in "$out"/*.log; do echo "--- $(basename "$f") (last lines)"; tail -n 15 "$f"; done
+e2e_show_run "$out" 15
 if [ $rc -ne 0 ]; then echo "e2e: launch.sh exited $rc"; exit 1; fi
 grep -q '"success": true' "$out/summary.json" || { echo "e2e: not a success"; exit 1; }
 # The tracker's worst error against the truth it rendered (its own scoring line): a lock on a wrong turn

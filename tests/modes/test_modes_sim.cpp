@@ -975,11 +975,6 @@ TEST(ModesSim, APushedYawSettlesAgainAndGoesOn) {
   EXPECT_FALSE(dropped);
 }
 
-}  // namespace
-}  // namespace fg::modes
-
-namespace fg::modes {
-namespace {
 
 // A push as 3-4 let go at a yaw's hand-back swings the cube far round 1-2's axle (here 0.005 N m swings it
 // 52 deg; scripts/fig9b.sh --seed 45's 0.004 N m swung it 50). The roll the controller then asks, to the

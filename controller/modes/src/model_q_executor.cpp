@@ -980,7 +980,6 @@ void ModelQExecutor::plan_mark_settled() {
   mark.name = "settled";
   mark.tick = [this] {
     settled_ = true;
-    settle_before_yaw_ = false;
     return true;
   };
   phases_.push_back(std::move(mark));
@@ -1026,7 +1025,6 @@ void ModelQExecutor::plan_yaw_regrasp() {
   mark.name = "yaw: regrasped";
   mark.tick = [this] {
     settled_ = true;
-    settle_before_yaw_ = false;
     ++regrasps_;
     return true;
   };
@@ -1326,7 +1324,6 @@ bool ModelQExecutor::plan_next_finger_roll() {
   mark.name = "roll: pinched";
   mark.tick = [this] {
     settled_ = true;  // nothing hangs off the axle: the state yaw runs from
-    settle_before_yaw_ = false;
     return true;
   };
   phases_.push_back(std::move(mark));
@@ -1456,6 +1453,7 @@ bool ModelQExecutor::plan_next() {
         // A resettle (resettle_or_fail): 3-4 let go again if they had taken it, 1-2 turn the cube back
         // with the palm, and the settle's take squares it.
         if (resettle && grasp_ == GraspState::kBoth) plan_open_fingers(cfg_.finger_open_speed);
+        settle_before_yaw_ = false;
         plan_settle();
         return true;
       }
@@ -1571,7 +1569,6 @@ bool ModelQExecutor::plan_next() {
       mark.name = "translated";
       mark.tick = [this] {
         settled_ = false;
-        settle_before_yaw_ = false;
         return true;
       };
       phases_.push_back(std::move(mark));

@@ -296,10 +296,11 @@ struct GaitConfig {
   // it, the cycle's way, further than landing_band (only a push leaves a cube that far off a square) and
   // to within this of the cycle's target swings no more: 1-2 pinch it afresh where 3-4 hold it and 3-4
   // let go, and the roll's correction in the pinch takes out the rest (rad; 0: always swing; half the
-  // landing band). Taken over more than half the cycle's roll instead, it ended 15 deg steps that began
-  // off a square short of their aim (acceptance seed 1: 3.62 deg mean error against 2.92). A push had swung the cube 50 deg on 1-2's axle, the take
-  // squared it to where the roll was going, and the needless swing's placement lowered it in 3-4's hold
-  // at the slip limit for 1.8 s, where a 0.5 N push dropped it (scripts/fig9b.sh --seed 45).
+  // landing band). A push had swung the cube 50 deg on 1-2's axle, the take squared it to where the roll
+  // was going, and the needless swing's placement lowered it in 3-4's hold at the slip limit for 1.8 s,
+  // where a 0.5 N push dropped it (scripts/fig9b.sh --seed 45). Taken over more than half the cycle's
+  // roll instead, it ended 15 deg steps that began off a square short of their aim (acceptance seed 1:
+  // 3.62 deg mean error against 2.92).
   double roll_done_by_take = 0.14;
   // Rest detection from the pose estimates.
   double rest_angular_speed = 0.30;      // rad/s
@@ -541,7 +542,7 @@ class ModelQExecutor : public ModeExecutor {
   bool settled_ = false;
   // The last roll ended pinched where 3-4 held the cube (roll_done_by_take), not hanging as a swing leaves
   // it: the next yaw settles first (from there, a yaw taken as from a hang dropped it at the palm limit,
-  // scripts/fig9b.sh --seed 48).
+  // scripts/fig9b.sh --seed 48). Cleared by that settle, or by a swing (a true hang).
   bool settle_before_yaw_ = false;
   int yaw_resettles_ = 0;      // pushed-cube recoveries of the running yaw (regrasp_tilt_resettles)
   bool yaw_resettle_ = false;  // the next yaw stage settles first (a recovery)
