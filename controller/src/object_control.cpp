@@ -14,9 +14,11 @@ using CS = fglcm::controller_status_t;
 using PT = fglcm::plan_t;
 constexpr double kDeg = M_PI / 180.0;
 
-std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
+// Every argument is passed as a double (the formats are all %f-style).
+template <typename... Args>
+std::string fmt(const char* f, Args... args) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, f, static_cast<double>(args)...);
   return buf;
 }
 
@@ -73,6 +75,8 @@ ObjectControl::ObjectControl(ControlConfig config, std::vector<Goal> goals,
     throw std::invalid_argument("ObjectControl: degenerate_theta_deg must be in [0, 30]");
   if (!(cfg_.reorder_tol_deg >= 0 && cfg_.reorder_tol_deg <= cfg_.tau_r_deg))
     throw std::invalid_argument("ObjectControl: reorder_tol_deg must be in [0, tau_r_deg]");
+  if (!(cfg_.reach_tau_r_deg >= cfg_.tau_r_deg && cfg_.reach_tau_r_deg <= 45.0))
+    throw std::invalid_argument("ObjectControl: reach_tau_r_deg must be in [tau_r_deg, 45]");
   if (cfg_.min_action_deg < 0 || cfg_.min_action_deg > cfg_.tau_r_deg)
     throw std::invalid_argument("ObjectControl: min_action_deg must be in [0, tau_r_deg]");
   if (!(cfg_.pose_stale_ms > 0) || !(cfg_.status_stale_ms > 0) || !(cfg_.stale_hold_ms >= 0) ||
@@ -343,6 +347,7 @@ void ObjectControl::begin_goal(TickOutput* out) {
   step_ = Step::kNeedPlan;
   rotation_progress_.reset();
   trans_progress_phase_ = -1;
+  near_as_reached_ = false;
   out->events.push_back("goal " + std::to_string(goal_index_ + 1) + "/" + std::to_string(goals_.size()) + ": " +
                         goals_[goal_index_].label);
 }
@@ -562,7 +567,7 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
     }
   }
   if (phase_ == CS::PHASE_ORIENT) {
-    if (err_r > cfg_.tau_r_deg * kDeg) {
+    if (err_r > cfg_.tau_r_deg * kDeg && !near_as_reached_) {
       const bool can_translate = exec_->has_mode(modes::Mode::kTransY) || exec_->has_mode(modes::Mode::kTransZ);
       if (off.norm() * 1e3 > cfg_.recovery_tau_mm && !can_translate && !recovery_skip_said_) {
         // The duck's and the bunny's gaits have none: asked, the action failed (mode_failed) on the spot.
@@ -588,22 +593,26 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
         // goals within 45 deg of the start).
         Eigen::Quaterniond aim;
         exec_->reach_distance(est.r, goal.orientation, &aim);
-        if (distance(aim, est.r) <= cfg_.tau_r_deg * kDeg) {
+        if (distance(aim, est.r) <= cfg_.tau_r_deg * kDeg && err_r <= cfg_.reach_tau_r_deg * kDeg) {
+          near_as_reached_ = true;  // on to the translation, if any, and the goal's end
+        } else if (distance(aim, est.r) <= cfg_.tau_r_deg * kDeg) {
           stop(CS::STOP_PLANNER_ERROR,
-               fmt("the goal is %.1f deg off (threshold %.1f deg), and the nearest orientation the modes reach from "
-                   "here is %.1f deg from it",
-                   err_r / kDeg, cfg_.tau_r_deg, distance(aim, goal.orientation) / kDeg) +
+               fmt("the goal is %.1f deg off (threshold %.1f deg, %.1f where the rest is out of the gait's reach), "
+                   "and the nearest orientation the modes reach from here is %.1f deg from it",
+                   err_r / kDeg, cfg_.tau_r_deg, cfg_.reach_tau_r_deg, distance(aim, goal.orientation) / kDeg) +
                    " and within the threshold of where the object is: the rest (a tilt the grasp gave it, or a yaw "
                    "past the palm's range) is out of the gait's reach (" +
                    exec_->reach_limits() + ")",
                out);
           return;
+        } else {
+          request_plan(est, false, est.t, out, &aim);
+          return;
         }
-        request_plan(est, false, est.t, out, &aim);
+      } else {
+        request_plan(est, false, est.t, out);
         return;
       }
-      request_plan(est, false, est.t, out);
-      return;
     }
     if (goal.offset && !goal.position) {
       // A translation from the workspace centre: resolved now, x where the object is (not controlled).
@@ -627,7 +636,12 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
   }
   // Goal reached.
   ++goals_reached_;
-  if (err_r > cfg_.tau_r_deg * kDeg) {
+  if (near_as_reached_ && err_r > cfg_.tau_r_deg * kDeg) {
+    out->events.push_back(fmt("goal reached as near as the gait reaches: %.1f deg (the nearest orientation it reaches "
+                              "is within %.1f deg, the goal within %.1f; the rest is out of its reach: ",
+                              err_r / kDeg, cfg_.tau_r_deg, cfg_.reach_tau_r_deg) +
+                          exec_->reach_limits() + ") (" + goal.label + ")");
+  } else if (err_r > cfg_.tau_r_deg * kDeg) {
     // Alg. 3 translates last and does not re-orient: say so rather than claim the orientation too.
     out->events.push_back(fmt("goal reached in position; the translation left the orientation %.1f deg off "
                               "(above the %.1f deg threshold; Alg. 3 does not re-orient after it)",

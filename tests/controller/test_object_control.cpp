@@ -568,12 +568,13 @@ TEST(ObjectControl, RefusesAGoalWhoseTranslationWouldLoseItsOrientation) {
 // A gait without rolls aims at the nearest orientation it reaches from the estimate (turned about hand
 // z): a yaw goal 30 deg away, the object tilted 6 deg about hand y by the grasp, is only yawed (planned
 // to the goal, the z-x-z plan starts with a yaw of about 90 deg and then rolls), and the controller
-// stops once the tilt is all that is left, saying so; tilted 1 deg, it reaches the goal.
+// stops once the tilt is all that is left, saying so; tilted 4 deg (past tau_r, within reach_tau_r) it
+// ends the goal as reached as near as the gait reaches, and says that; tilted 1 deg, it reaches the goal.
 TEST(ObjectControl, AGaitWithoutRollsOnlyYawsTowardTheGoal) {
   controller::Goal goal;
   goal.orientation = Eigen::Quaterniond(rot_z(30 * kDeg));
   goal.label = "yaw 30";
-  for (const double tilt : {6.0, 1.0}) {
+  for (const double tilt : {6.0, 4.0, 1.0}) {
     Harness h({goal});
     h.exec->no_rolls = true;
     h.world.r = Eigen::Quaterniond(rot_y(tilt * kDeg));
@@ -581,11 +582,13 @@ TEST(ObjectControl, AGaitWithoutRollsOnlyYawsTowardTheGoal) {
     EXPECT_EQ(h.exec->rolls_asked, 0) << tilt << "\n" << h.log();
     const Eigen::Quaterniond d = (goal.orientation * h.world.r.inverse()).normalized();
     EXPECT_LT(std::abs(2.0 * std::atan2(d.z(), d.w())), 3.0 * kDeg) << tilt << "\n" << h.log();  // yawed there
-    if (tilt > 3.0) {
+    const bool near_said = h.log().find("goal reached as near as the gait reaches") != std::string::npos;
+    if (tilt > 5.0) {
       EXPECT_EQ(h.dut->stop_reason(), CS::STOP_PLANNER_ERROR) << h.log();
       EXPECT_NE(h.log().find("is out of the gait's reach (no rolls)"), std::string::npos) << h.log();
     } else {
-      EXPECT_TRUE(h.dut->succeeded()) << h.log();
+      EXPECT_TRUE(h.dut->succeeded()) << tilt << "\n" << h.log();
+      EXPECT_EQ(near_said, tilt > 3.0) << tilt << "\n" << h.log();
     }
   }
 }

@@ -55,6 +55,13 @@ struct ControlConfig {
   // Rz(psi) Rx(theta), about |theta psi| for small angles), deg.
   double reorder_tol_deg = 0.5;
   double tau_r_deg = 3.0;           // goal orientation reached, deg
+  // A goal some of whose distance is out of the gait's reach (the truck's, duck's and bunny's gaits only
+  // yaw: the few degrees of tilt their grasp leaves stay) is reached once the nearest orientation the
+  // gait reaches is within tau_r and the goal itself within this, deg; farther, the task stops with
+  // planner_error. The paper held the sphere and the truck within +-5 deg of their goals (and the duck and
+  // the bunny within +-10). At tau_r alone, a duck yaw goal in about one of five stopped 3.0 deg off
+  // (scripts/fig11.sh, seeds 1 and 101), its grasp tilt just past the threshold.
+  double reach_tau_r_deg = 5.0;
   // The distance of the goal test and of the measured step delta. The paper's dist_R (L2 of the
   // roll/pitch/yaw difference) is singular at pitch +-90 deg, where faces B and D lie (two orientations a
   // degree apart can be tens of degrees apart in it), so the geodesic angle is the default; true selects
@@ -217,6 +224,7 @@ class ObjectControl {
     bool stalled(double err, double step, int limit);
   };
   ProgressWatch rotation_progress_;     // rotation error to the current goal
+  bool near_as_reached_ = false;        // this goal's rest is out of the gait's reach: reached as near as it goes
   bool recovery_skip_said_ = false;     // a gait without translations: its skipped recovery was logged
   // Translation error to the current target (recovery: T_center in y and z; the translate phase: the
   // goal position), counted afresh in each phase entered.
