@@ -149,6 +149,9 @@ void write_result(const std::string& out_dir, const Options& o, const controller
   j["holds"] = ctl.holds();
   j["hold_time_s"] = ctl.hold_time_s();
   j["longest_hold_ms"] = ctl.longest_hold_ms();
+  j["pose_age_p50_ms"] = ctl.pose_age_ms(0.5);
+  j["pose_age_p99_ms"] = ctl.pose_age_ms(0.99);
+  j["pose_age_max_ms"] = ctl.pose_age_max_ms();
   j["messages_rejected"] = rejected;
   j["seed"] = o.seed;
   j["config"] = config;
@@ -345,6 +348,12 @@ int do_main(int argc, char** argv) {
   config["gait"] = modes::gait_to_json(mode_cfg.gait);
   if (!o.gait.empty()) config["gait_file"] = o.gait;
   write_result(o.out, o, *ctl, config, elapsed, ticks->overruns(), rejected);
+  if (ctl->pose_age_ms(0.5) >= 0.0) {
+    FG_LOG_INFO("pose age at the ticks (now - capture of the newest pose): median %.0f ms, p99 %.0f ms, max %.0f ms "
+                "(stale past %.0f ms); holds %lld, longest %.0f ms; overruns %lld",
+                ctl->pose_age_ms(0.5), ctl->pose_age_ms(0.99), ctl->pose_age_max_ms(), cfg.pose_stale_ms,
+                static_cast<long long>(ctl->holds()), ctl->longest_hold_ms(), static_cast<long long>(ticks->overruns()));
+  }
   FG_LOG_INFO("%s: %s", controller::phase_name(ctl->phase()),
               ctl->succeeded() ? "goal reached" : controller::stop_reason_name(ctl->stop_reason()));
   if (ctl->succeeded() || interrupted) return 0;

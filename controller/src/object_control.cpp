@@ -301,6 +301,17 @@ bool ObjectControl::check_safety(const TickInput& in, TickOutput* out) {
   return true;
 }
 
+double ObjectControl::pose_age_ms(double q) const {
+  if (pose_ages_ == 0) return -1.0;
+  const double want = std::clamp(q, 0.0, 1.0) * static_cast<double>(pose_ages_);
+  int64_t seen = 0;
+  for (size_t ms = 0; ms < pose_age_hist_.size(); ++ms) {
+    seen += pose_age_hist_[ms];
+    if (static_cast<double>(seen) >= want && seen > 0) return static_cast<double>(ms);
+  }
+  return static_cast<double>(pose_age_hist_.size() - 1);
+}
+
 bool ObjectControl::stale_inputs(const TickInput& in, std::string* why, int8_t* reason) const {
   const int64_t now = in.now_utime;
   const bool started = phase_ != CS::PHASE_WAITING;
@@ -667,6 +678,15 @@ TickOutput ObjectControl::tick(const TickInput& in) {
     latest_ = Estimate{quat_from_wxyz(in.pose->orientation), vec_from(in.pose->position), in.pose->capture_utime};
   }
   const bool finished_before = phase_ == CS::PHASE_DONE || phase_ == CS::PHASE_STOPPED;
+  if (!finished_before && phase_ != CS::PHASE_WAITING && in.pose) {
+    const int64_t age = in.now_utime - std::max(in.newest_capture_utime, in.pose->capture_utime);
+    if (age >= 0) {
+      const auto bin = static_cast<size_t>(std::min<int64_t>(age / 1000, static_cast<int64_t>(pose_age_hist_.size()) - 1));
+      ++pose_age_hist_[bin];
+      ++pose_ages_;
+      pose_age_max_us_ = std::max(pose_age_max_us_, age);
+    }
+  }
   if (!finished_before) {
     if (check_safety(in, &out)) {
       if (phase_ == CS::PHASE_WAITING && in.status && in.pose &&

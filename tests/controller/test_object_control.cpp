@@ -362,6 +362,13 @@ TEST(ObjectControl, RidesOutStallsOfTheWholeMachine) {
   EXPECT_GT(h.dut->longest_hold_ms(), 20.0);
   EXPECT_LT(h.dut->longest_hold_ms(), 8 * 16.7);
   EXPECT_NE(h.log().find("the action resumes"), std::string::npos) << h.log();
+  // The pose ages the controller saw: 0 (each capture arrives at once here) but through the stalls, whose
+  // last tick saw the pose captured 8 ticks before.
+  EXPECT_EQ(h.dut->pose_age_ms(0.5), 0.0);
+  EXPECT_NEAR(h.dut->pose_age_max_ms(), 8 * 16.667, 0.1);
+  EXPECT_GE(h.dut->pose_age_ms(1.0), 133.0);
+  EXPECT_LE(h.dut->pose_age_ms(1.0), 134.0);
+  EXPECT_EQ(Harness({controller::parse_orientation_goal("B")}).dut->pose_age_ms(0.5), -1.0);  // none seen yet
   // Within an action the executor's clock moved on by a tick per step, never by a hold.
   const auto& t = h.exec->step_times;
   int64_t longest = 0;

@@ -7,8 +7,13 @@ set -u
 . "$(dirname "$0")/realtime_lib.sh"
 e2e_start_realtime "$1" "$2" 74
 sleep 1
-kill_ms=$(date -u +%s%3N)
-pkill -KILL -f "tracker_sim --lcm-url ${url%%\?*}" || { echo "no tracker to kill"; kill $launch; exit 1; }
+pids=$(pgrep -f "tracker_sim --lcm-url ${url%%\?*}") || { echo "no tracker to kill"; kill $launch; exit 1; }
+# The time and the kill by bash builtins, with no process started between them: a date and a pkill
+# (both at normal priority beside the stack's SCHED_FIFO loops) added 20-30 ms before the kill landed.
+kill_us=${EPOCHREALTIME//[!0-9]/}
+# shellcheck disable=SC2086
+kill -KILL $pids
+kill_ms=$((kill_us / 1000))
 wait $launch
 # Time of a controller log line (HH:MM:SS.mmm, UTC) in ms since the epoch, on the kill's day.
 line_ms() {

@@ -159,6 +159,11 @@ class ObjectControl {
   int64_t holds() const { return n_holds_; }
   double hold_time_s() const { return hold_time_total_us_ * 1e-6; }
   double longest_hold_ms() const { return longest_hold_us_ * 1e-3; }
+  // The age of the newest pose (now - its capture time) at each tick from the grasp to the end: the
+  // tracker's latency and gaps as the controller sees them, against pose_stale_ms. q in [0, 1]; -1 before
+  // the first such tick. 1 ms bins up to 2 s (older ages count as 2 s).
+  double pose_age_ms(double q) const;
+  double pose_age_max_ms() const { return pose_age_max_us_ * 1e-3; }
   double plan_time_total_s() const { return plan_time_total_us_ * 1e-6; }
   int64_t plan_replies() const { return plan_replies_; }
 
@@ -255,6 +260,8 @@ class ObjectControl {
   std::vector<Hold> recent_holds_;  // closed holds of the last seconds, oldest first
   int64_t old_holds_us_ = 0;        // total of the closed holds before those
   int64_t n_holds_ = 0, hold_time_total_us_ = 0, longest_hold_us_ = 0;
+  std::vector<int64_t> pose_age_hist_ = std::vector<int64_t>(2001, 0);  // ticks per ms of pose age
+  int64_t pose_ages_ = 0, pose_age_max_us_ = 0;
 };
 
 // dist_R (the paper's roll/pitch/yaw distance) and the geodesic angle, rad.
