@@ -70,6 +70,8 @@ void bind_config(ConfigBinder& b, controller::ControlConfig& c) {
   b.add("degenerate_theta_deg", &c.degenerate_theta_deg, "merge the yaws of a plan this near theta 0 or pi, deg");
   b.add("reorder_tol_deg", &c.reorder_tol_deg, "roll first when skipping the plan's first yaw moves its end by at most this, deg");
   b.add("tau_r_deg", &c.tau_r_deg, "goal orientation threshold, deg");
+  b.add("roll_after_translation", &c.roll_after_translation, "one roll in place when a translation left the orientation off");
+  b.add("tau_t_before_roll_mm", &c.tau_t_before_roll_mm, "translation threshold before that roll, mm");
   b.add("reach_tau_r_deg", &c.reach_tau_r_deg, "goal threshold where the rest is out of the gait's reach, deg");
   b.add("paper_distance", &c.paper_distance, "use the paper's dist_R for the goal test (default geodesic)");
   b.add("tau_t_mm", &c.tau_t_mm, "goal position threshold, mm");

@@ -359,6 +359,7 @@ void ObjectControl::begin_goal(TickOutput* out) {
   rotation_progress_.reset();
   trans_progress_phase_ = -1;
   near_as_reached_ = false;
+  rolled_after_translation_ = false;
   out->events.push_back("goal " + std::to_string(goal_index_ + 1) + "/" + std::to_string(goals_.size()) + ": " +
                         goals_[goal_index_].label);
 }
@@ -462,13 +463,17 @@ void ObjectControl::on_plan(const fglcm::plan_t& plan, const Estimate& est, cons
     }
     return;
   }
-  action_.mode = static_cast<modes::Mode>(mode);
   if (want_rotation) {
-    const double s = sigma_for(action_.mode);
-    action_.magnitude = std::copysign(std::min(std::fabs(magnitude), s), magnitude);
-  } else {
-    action_.magnitude = magnitude;
+    const double s = sigma_for(static_cast<modes::Mode>(mode));
+    magnitude = std::copysign(std::min(std::fabs(magnitude), s), magnitude);
   }
+  start_action(mode, magnitude, est, in, out);
+}
+
+void ObjectControl::start_action(int8_t mode, double magnitude, const Estimate& est, const TickInput& in,
+                                 TickOutput* out) {
+  action_.mode = static_cast<modes::Mode>(mode);
+  action_.magnitude = magnitude;
   before_action_ = est;
   active_mode_ = mode;
   ++n_actions_;
@@ -640,8 +645,24 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
   }
   if (phase_ == CS::PHASE_TRANSLATE) {
     const double err_t = (*goal.position - est.t).norm();
-    if (err_t * 1e3 > cfg_.tau_t_mm) {
+    // A roll in place is to follow (below): it moves the object a little (1.5-2.4 mm, the squaring in
+    // the light pinch), and a translation after it would undo it, so the translation goes closer first.
+    const bool roll_next = err_r > cfg_.tau_r_deg * kDeg && cfg_.roll_after_translation &&
+                           !rolled_after_translation_ && exec_->has_mode(modes::Mode::kRotX);
+    if (err_t * 1e3 > (roll_next ? cfg_.tau_t_before_roll_mm : cfg_.tau_t_mm)) {
       request_plan(est, true, *goal.position, out);
+      return;
+    }
+    if (roll_next) {
+      // Once, in place: the y translation tilts a cube about hand x as it goes (3-4's differential), and
+      // a plan from here would recover to the centre first. The rest of the error about x is asked as
+      // one roll; the mode library takes it out where the object is held (controller/modes/README.md).
+      rolled_after_translation_ = true;
+      const Eigen::AngleAxisd d((goal.orientation * est.r.inverse()).normalized());
+      const double about_x = d.angle() * d.axis().x();
+      out->events.push_back(fmt("the translation left the orientation %.1f deg off: a roll of %+.1f deg in place",
+                                err_r / kDeg, about_x / kDeg));
+      start_action(PT::MODE_ROT_X, about_x, est, in, out);
       return;
     }
   }

@@ -247,31 +247,61 @@ TEST(ObjectControl, TranslatesByAnOffsetFromWhereTheGraspLeftTheObject) {
   EXPECT_TRUE(resolved) << h.log();
 }
 
-// Alg. 3 translates last and does not re-orient: a translation that tilts the object past tau_r still
-// ends the goal, and the controller says the orientation was left off rather than claim it reached.
-TEST(ObjectControl, SaysWhenTheTranslationLeftTheOrientationOff) {
+// A translation that tilts the object past tau_r (the simulated Model Q's y translation, ~0.45 deg per
+// mm) is followed by one roll of the rest about hand x, asked in place (no plan, no recovery to the
+// centre), after the translation went to within tau_t_before_roll_mm: the goal is then reached in both.
+// With roll_after_translation off (Alg. 3 as written) the goal ends tilted and the controller says the
+// orientation was left off rather than claim it reached.
+TEST(ObjectControl, RollsOnceInPlaceWhenTheTranslationLeftTheOrientationOff) {
   auto goal = controller::parse_orientation_goal("B");
   goal.offset = controller::parse_translation("0,-0.018,0");
-  controller::ControlConfig cfg;
-  cfg.recovery_tau_mm = 30.0;
-  Harness h({goal}, cfg);
-  h.exec->trans_tilt_per_m = 8.0 * kDeg / 0.018;  // the simulated Model Q's ~0.45 deg per mm
-  ASSERT_TRUE(h.run(40000)) << h.log();
-  const double off = h.world.r.angularDistance(goal.orientation) / kDeg;
-  EXPECT_GT(off, cfg.tau_r_deg) << h.log();
-  bool said = false, claimed = false;
-  for (const auto& e : h.events) {
-    said = said || e.find("the translation left the orientation") != std::string::npos;
-    claimed = claimed || e.rfind("goal reached: ", 0) == 0;
+  for (const bool roll : {true, false}) {
+    controller::ControlConfig cfg;
+    cfg.recovery_tau_mm = 30.0;
+    cfg.roll_after_translation = roll;
+    Harness h({goal}, cfg);
+    const Eigen::Vector3d start = h.world.t;
+    h.exec->trans_tilt_per_m = 8.0 * kDeg / 0.018;
+    ASSERT_TRUE(h.run(40000)) << h.log();
+    const double off = h.world.r.angularDistance(goal.orientation) / kDeg;
+    bool said = false, claimed = false, rolled = false;
+    int rolls_after = 0;
+    bool translating = false;
+    for (const auto& e : h.events) {
+      said = said || e.find("the translation left the orientation") != std::string::npos;
+      claimed = claimed || e.rfind("goal reached: ", 0) == 0;
+      rolled = rolled || e.find("a roll of") != std::string::npos;
+      translating = translating || e.find("translating") != std::string::npos;
+      if (translating && e.find(": roll ") != std::string::npos) ++rolls_after;
+    }
+    if (roll) {
+      EXPECT_TRUE(h.dut->succeeded()) << h.log();
+      EXPECT_LT(off, cfg.tau_r_deg) << h.log();
+      EXPECT_TRUE(rolled && claimed) << h.log();
+      EXPECT_EQ(rolls_after, 1) << h.log();  // once, and no plan's recovery or rolls after it
+      // The translation went to within tau_t_before_roll_mm before the roll (which moves nothing here).
+      EXPECT_NEAR(h.world.t.y(), start.y() - 0.018, cfg.tau_t_before_roll_mm * 1e-3 + 0.0005) << h.log();
+    } else {
+      EXPECT_GT(off, cfg.tau_r_deg) << h.log();
+      EXPECT_TRUE(said) << h.log();
+      EXPECT_FALSE(claimed || rolled) << h.log();
+      EXPECT_EQ(rolls_after, 0) << h.log();
+    }
   }
-  EXPECT_TRUE(said) << h.log();
-  EXPECT_FALSE(claimed) << h.log();
-  // Untilted, the same task claims the orientation as before.
-  Harness flat({goal}, cfg);
+  // Untilted, the same task claims the orientation as before, with no roll after the translation.
+  Harness flat({goal}, [] {
+    controller::ControlConfig c;
+    c.recovery_tau_mm = 30.0;
+    return c;
+  }());
   ASSERT_TRUE(flat.run(40000)) << flat.log();
-  bool reached = false;
-  for (const auto& e : flat.events) reached = reached || e.rfind("goal reached: ", 0) == 0;
+  bool reached = false, rolled = false;
+  for (const auto& e : flat.events) {
+    reached = reached || e.rfind("goal reached: ", 0) == 0;
+    rolled = rolled || e.find("a roll of") != std::string::npos;
+  }
   EXPECT_TRUE(reached) << flat.log();
+  EXPECT_FALSE(rolled) << flat.log();
 }
 
 TEST(ObjectControl, RunsAFaceSequence) {

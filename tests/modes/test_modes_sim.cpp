@@ -1031,5 +1031,49 @@ TEST(ModesSim, ARollThatTheTakeHasDoneSwingsNoMore) {
   EXPECT_TRUE(swung) << "without the check the roll no longer swings: the test shows nothing";
 }
 
+Eigen::Vector3d pos_of(SimRig& rig) {
+  const auto p = rig.sim().object_state().pose.position;
+  return {p[0], p[1], p[2]};
+}
+
+// A y translation tilts the cube about x (3-4's differential, ~0.45 deg per mm). A roll then asked to the
+// square, with the cube in 3-4's hold 18 mm off the axle, squares it where it is (1-2 pinch lightly, 3-4
+// square it, both keep it) instead of swinging it, which hangs it back under the axle and undoes the
+// translation (translated_square_current 0: the swing, as any other roll).
+TEST(ModesSim, ARollAfterAYTranslationSquaresTheCubeWhereItIs) {
+  for (const double current : {GaitConfig{}.translated_square_current, 0.0}) {
+    SimRig rig(at_stack_latency(3));
+    GaitConfig g;
+    g.translated_square_current = current;
+    ModelQExecutor ex(rig.object_model(), g);
+    ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+    const Eigen::Vector3d p0 = pos_of(rig);
+    const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+    ASSERT_EQ(rig.act(ex, {Mode::kTransY, -0.018}, 20.0).status, Status::kDone);
+    rig.idle(ex, 0.3);
+    const Eigen::Quaterniond q1 = to_eigen(rig.sim().object_state().pose.orientation);
+    const double tilt = relative_twists(q1, q0).x();
+    ASSERT_GT(std::abs(tilt), 4 * kDeg) << "the translation no longer tilts the cube: the test shows nothing";
+    bool swung = false;
+    const StepResult r = rig.act(ex, {Mode::kRotX, -tilt}, 20.0, [&swung](const TickInfo& t) {
+      if (t.result.phase == "roll: swing") swung = true;
+    });
+    rig.idle(ex, 0.3);
+    ASSERT_EQ(r.status, Status::kDone) << r.failure;
+    EXPECT_FALSE(rig.sim().dropped());
+    const Eigen::Vector3d p2 = pos_of(rig);
+    const double left = relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0).x();
+    if (current > 0.0) {
+      EXPECT_FALSE(swung);
+      EXPECT_LT(std::abs(left), 1.5 * kDeg) << "tilted " << tilt / kDeg << " deg";
+      EXPECT_NEAR(p2.y() - p0.y(), -0.018, 0.003);  // still translated
+      EXPECT_NEAR(p2.z(), p0.z(), 0.003);
+    } else {
+      EXPECT_TRUE(swung);
+      EXPECT_GT(p2.y() - p0.y(), -0.006) << "the swing no longer hangs it back under the axle";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fg::modes

@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 1000, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 1024, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -115,6 +115,9 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("finger_roll_recentre", &g->finger_roll_recentre, "");
   b.add("finger_roll_done_band", &g->finger_roll_done_band, "");
   b.add("translate_palm_back", &g->translate_palm_back, "");
+  b.add("translated_square_current", &g->translated_square_current, "");
+  b.add("translated_hold_y", &g->translated_hold_y, "");
+  b.add("translated_square_max", &g->translated_square_max, "");
   b.add("finger_roll_max_rise", &g->finger_roll_max_rise, "");
   b.add("roll_done_by_take", &g->roll_done_by_take, "");
   b.add("finger_roll_max_shift", &g->finger_roll_max_shift, "");

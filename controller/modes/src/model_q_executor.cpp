@@ -1331,6 +1331,31 @@ bool ModelQExecutor::plan_next_finger_roll() {
   return true;
 }
 
+bool ModelQExecutor::plan_square_in_hold() {
+  // A translated cube, in 3-4's hold off the pinch axle in y (a swing would hang it back under the axle,
+  // undoing the translation), asked for a roll to a square: 1-2 pinch lightly where it is, 3-4 square it
+  // by their difference, and both pairs keep it. Letting 1-2 go again lets 3-4's hold tilt it back (the
+  // tilt and y lie on one curve there); a full pinch lifts it 5 mm (0.25 A: 0.6 mm, and 1.5 mm lost in y;
+  // controller/modes/README.md).
+  if (cfg_.translated_square_current <= 0.0 || object_.yaw_period <= 0.0 || grasp_ != GraspState::kFingers ||
+      !have_pose() || std::abs(palm()) > 0.05 || std::abs(com().y()) < cfg_.translated_hold_y ||
+      std::abs(action_.magnitude) > cfg_.translated_square_max) {
+    return false;
+  }
+  const double p = object_.yaw_period;
+  double target = roll_residual() + action_.magnitude;
+  target -= p * std::round(target / p);
+  if (std::abs(target) > cfg_.roll_correct_band) return false;
+  if (trace_) {
+    trace(fmt("roll in 3-4's hold %.1f mm off the axle in y: 1-2 pinch lightly, 3-4 square it (%.1f deg), both keep it",
+              1e3 * com().y(), -roll_residual() * 180 / M_PI));
+  }
+  plan_close_pair(cfg_.translated_square_current, false);
+  plan_square_in_grip(cfg_.roll_correct_square_tol, cfg_.roll_correct_square_gain, false);
+  plan_wait_rest("roll: squared in the hold", 0.1, 1.0);
+  return true;
+}
+
 bool ModelQExecutor::plan_roll_correction(double rem) {
   if (!cfg_.roll_correct || object_.yaw_period <= 0.0 || !have_pose() || std::abs(rem) < cfg_.roll_correct_tol) {
     return false;
@@ -1519,6 +1544,11 @@ bool ModelQExecutor::plan_next() {
       return true;
     }
     case Job::kRoll: {
+      if (stage_ == kSquaredInHold) return false;
+      if (stage_ == 0 && plan_square_in_hold()) {
+        stage_ = kSquaredInHold;
+        return true;
+      }
       if (cfg_.roll_by_fingers) return plan_next_finger_roll();
       checkpoint();
       const double rem = action_.magnitude - progress_;

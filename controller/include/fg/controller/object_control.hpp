@@ -62,6 +62,11 @@ struct ControlConfig {
   // the bunny within +-10). At tau_r alone, a duck yaw goal in about one of five stopped 3.0 deg off
   // (scripts/fig11.sh, seeds 1 and 101), its grasp tilt just past the threshold.
   double reach_tau_r_deg = 5.0;
+  // A translation that reached its position but left the orientation more than tau_r off gets one roll
+  // of the rest about hand x, asked of the mode library in place (no plan, no recovery to the centre);
+  // the goal ends after it as the thresholds then say. Alg. 3 as written translates last and stops.
+  bool roll_after_translation = true;
+  double tau_t_before_roll_mm = 1.0;  // the translation's threshold when that roll is to follow, mm
   // The distance of the goal test and of the measured step delta. The paper's dist_R (L2 of the
   // roll/pitch/yaw difference) is singular at pitch +-90 deg, where faces B and D lie (two orientations a
   // degree apart can be tens of degrees apart in it), so the geodesic angle is the default; true selects
@@ -195,6 +200,7 @@ class ObjectControl {
   void request_plan(const Estimate& est, bool translation, const Eigen::Vector3d& target, TickOutput* out,
                     const Eigen::Quaterniond* aim = nullptr);
   void on_plan(const fglcm::plan_t& plan, const Estimate& est, const TickInput& in, TickOutput* out);
+  void start_action(int8_t mode, double magnitude, const Estimate& est, const TickInput& in, TickOutput* out);
   void on_action_done(const Estimate& before, const Estimate& after, TickOutput* out);
   double& sigma_for(modes::Mode m);
   double distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) const;
@@ -229,6 +235,7 @@ class ObjectControl {
     bool stalled(double err, double step, int limit);
   };
   ProgressWatch rotation_progress_;     // rotation error to the current goal
+  bool rolled_after_translation_ = false;  // this goal's one roll in place after its translation
   bool near_as_reached_ = false;        // this goal's rest is out of the gait's reach: reached as near as it goes
   bool recovery_skip_said_ = false;     // a gait without translations: its skipped recovery was logged
   // Translation error to the current target (recovery: T_center in y and z; the translate phase: the

@@ -89,6 +89,12 @@ struct GaitConfig {
   // off after 15-40 deg yaws), so it keeps it and a translated goal of its must stay within the limit
   // (translate_reach_distance).
   bool translate_palm_back = true;
+  // A roll to a square asked of a cube in 3-4's hold more than translated_hold_y off the axle in y (after
+  // a y translation) squares it there: 1-2 pinch at this current, 3-4 square it, both keep it (A; 0: the
+  // roll swings as any other, hanging the cube back under the axle).
+  double translated_square_current = 0.25;
+  double translated_hold_y = 0.004;  // m
+  double translated_square_max = 0.26;  // rad: larger rolls swing (18 mm of y tilts the cube 8 deg)
   // The goals a cube can be brought to (hold_distance): square orientations at any yaw, and rolled at
   // most this far (rad) from square about 1-2's axle. The landing band holds such a roll, but a later
   // regrasp or take squares it again, so it has to come last with only palm strokes after it, an order
@@ -455,6 +461,8 @@ class ModelQExecutor : public ModeExecutor {
   void plan_palm_rezero();
   bool plan_next_finger_roll();
   bool plan_roll_correction(double rem);
+  bool plan_square_in_hold();
+  static constexpr int kSquaredInHold = 77;  // a roll job's stage once squared in 3-4's hold
   double finger_current() const;  // 3-4's current cap for the running job
 
   // Measurements from the pose history.
