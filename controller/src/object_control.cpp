@@ -648,7 +648,7 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
     // A roll in place is to follow (below): it moves the object a little (1.5-2.4 mm, the squaring in
     // the light pinch), and a translation after it would undo it, so the translation goes closer first.
     const bool roll_next = err_r > cfg_.tau_r_deg * kDeg && cfg_.roll_after_translation &&
-                           !rolled_after_translation_ && exec_->has_mode(modes::Mode::kRotX);
+                           !rolled_after_translation_ && exec_->rolls_in_place();
     if (err_t * 1e3 > (roll_next ? cfg_.tau_t_before_roll_mm : cfg_.tau_t_mm)) {
       request_plan(est, true, *goal.position, out);
       return;

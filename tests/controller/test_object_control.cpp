@@ -80,6 +80,7 @@ class FakeExecutor : public modes::ModeExecutor {
     return reach.angularDistance(goal);
   }
   std::string reach_limits() const override { return no_rolls ? "no rolls" : ""; }
+  bool rolls_in_place() const override { return !no_rolls; }
   bool has_mode(modes::Mode m) const override {
     if (m == modes::Mode::kRotX) return !no_rolls;
     if (m == modes::Mode::kTransY || m == modes::Mode::kTransZ) return !no_translations;

@@ -93,6 +93,9 @@ class ModeExecutor {
   virtual std::string reach_limits() const { return ""; }
   // Whether the object's gait has this mode at all (false: an action of it fails before anything moves).
   virtual bool has_mode(Mode /*mode*/) const { return true; }
+  // Whether a small roll asked where a translation has left the object is made there, the translation
+  // kept (false: a roll may move the object back to where rolls are made).
+  virtual bool rolls_in_place() const { return false; }
   // How far (rad) an orientation is from the nearest one a translation leaves the object in, and that
   // orientation; 0 (and the orientation itself) where a translation keeps any. A goal with a translation
   // is reached first in orientation, then translated (the paper's Alg. 3, which does not re-orient

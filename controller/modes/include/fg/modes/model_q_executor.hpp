@@ -379,6 +379,10 @@ class ModelQExecutor : public ModeExecutor {
   std::string translate_reach_limits() const override;
   // Rolls with can_roll, translations with can_translate; yaw always.
   bool has_mode(Mode mode) const override;
+  // A cube's, squared in 3-4's hold (plan_square_in_hold); not the sphere's finger rolls (they recentre).
+  bool rolls_in_place() const override {
+    return object_.yaw_period > 0.0 && cfg_.translated_square_current > 0.0 && has_mode(Mode::kRotX);
+  }
   // For a cube: cube_square_distance. A y or z step ends in 3-4's hold with the palm at zero (turned
   // back first, 1-2 pinching, when it is turned: palm_back_before_take), the cube slipped square to
   // their pads; whatever yaw the palm gave it is gone. Else 0.
