@@ -360,6 +360,7 @@ void ObjectControl::begin_goal(TickOutput* out) {
   trans_progress_phase_ = -1;
   near_as_reached_ = false;
   rolled_after_translation_ = false;
+  refine_steps_ = 0;
   out->events.push_back("goal " + std::to_string(goal_index_ + 1) + "/" + std::to_string(goals_.size()) + ": " +
                         goals_[goal_index_].label);
 }
@@ -649,7 +650,11 @@ void ObjectControl::run_phase(const TickInput& in, const Estimate& est, TickOutp
     // the light pinch), and a translation after it would undo it, so the translation goes closer first.
     const bool roll_next = err_r > cfg_.tau_r_deg * kDeg && cfg_.roll_after_translation &&
                            !rolled_after_translation_ && exec_->rolls_in_place();
-    if (err_t * 1e3 > (roll_next ? cfg_.tau_t_before_roll_mm : cfg_.tau_t_mm)) {
+    // (At most kRefineSteps translations for that: one that cannot get closer still gets its roll.)
+    constexpr int kRefineSteps = 3;
+    const bool refine = roll_next && err_t * 1e3 > cfg_.tau_t_before_roll_mm && refine_steps_ < kRefineSteps;
+    if (err_t * 1e3 > cfg_.tau_t_mm || refine) {
+      if (err_t * 1e3 <= cfg_.tau_t_mm) ++refine_steps_;
       request_plan(est, true, *goal.position, out);
       return;
     }

@@ -236,6 +236,7 @@ class ObjectControl {
   };
   ProgressWatch rotation_progress_;     // rotation error to the current goal
   bool rolled_after_translation_ = false;  // this goal's one roll in place after its translation
+  int refine_steps_ = 0;                   // translations within tau_t taken to get closer before it
   bool near_as_reached_ = false;        // this goal's rest is out of the gait's reach: reached as near as it goes
   bool recovery_skip_said_ = false;     // a gait without translations: its skipped recovery was logged
   // Translation error to the current target (recovery: T_center in y and z; the translate phase: the
