@@ -15,7 +15,7 @@ target_include_directories(fg_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(fg_controller PUBLIC fg::modes_api fg::common fg::lcmtypes PRIVATE fg::planner)
 
 # Scoring from the LCM log with simulator truth (summary.json, trajectory plot and table).
-add_library(fg_scoring src/scoring.cpp src/run_table.cpp)
+add_library(fg_scoring src/scoring.cpp src/run_table.cpp src/trajectories.cpp)
 add_library(fg::scoring ALIAS fg_scoring)
 target_include_directories(fg_scoring PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fg_scoring PUBLIC fg::controller fg::common nlohmann_json::nlohmann_json PRIVATE ${OpenCV_LIBS})
@@ -24,6 +24,9 @@ target_link_libraries(score_run PRIVATE fg::scoring CLI11::CLI11)
 # The figures of several run folders at once (the paper's Fig. 11 table; scripts/fig11.sh).
 add_executable(summarize_runs tools/summarize_runs_main.cpp)
 target_link_libraries(summarize_runs PRIVATE fg::scoring CLI11::CLI11)
+# Several runs' trajectories and their mean in one plot (the paper's Fig. 8a; scripts/fig8.sh).
+add_executable(plot_trajectories tools/plot_trajectories_main.cpp)
+target_link_libraries(plot_trajectories PRIVATE fg::scoring CLI11::CLI11)
 
 # The controller process needs the Model Q mode library (modes/).
 if(TARGET fg_modes AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/modes/include/fg/modes/model_q_modes.hpp)

@@ -16,6 +16,7 @@
 #include "fglcm/controller_status_t.hpp"
 #include "fglcm/object_pose_t.hpp"
 #include "fglcm/plan_t.hpp"
+#include "time_panel.hpp"
 #include "fglcm/sim_truth_t.hpp"
 
 namespace fg::controller {
@@ -58,6 +59,10 @@ Eigen::Vector3d nearest_rpy(const Eigen::Vector3d& a, const Eigen::Vector3d& pre
 }
 
 }  // namespace
+
+Eigen::Vector3d rpy_deg_near(const Eigen::Quaterniond& q, const Eigen::Vector3d& near_deg) {
+  return nearest_rpy(rpy_deg(q), near_deg);
+}
 
 std::vector<Eigen::Vector3d> continuous_rpy_deg(const std::vector<Eigen::Quaterniond>& q) {
   std::vector<Eigen::Vector3d> out;
@@ -266,16 +271,10 @@ bool plot_trajectory(const Score& s, const std::string& png_path, const std::str
         hi = std::max({hi, value(i)[k], value_est(i)[k]});
       }
     }
-    if (hi - lo < 1.0) {
-      hi += 0.5;
-      lo -= 0.5;
-    }
-    const double pad = 0.05 * (hi - lo);
-    lo -= pad;
-    hi += pad;
-    const int x0 = left, x1 = W - right, y1 = y0 + panel_h;
-    auto X = [&](double t) { return x0 + static_cast<int>((x1 - x0) * t / t_end); };
-    auto Y = [&](double v) { return y1 - static_cast<int>((y1 - y0) * (v - lo) / (hi - lo)); };
+    const TimePanel P = make_time_panel(left, W - right, y0, y0 + panel_h, lo, hi, t_end);
+    const int x1 = P.x1, y1 = P.y1;
+    auto X = [&P](double t) { return P.X(t); };
+    auto Y = [&P](double v) { return P.Y(v); };
     // Mode shading.
     for (size_t i = 1; i < s.samples.size(); ++i) {
       cv::Scalar c;
@@ -288,15 +287,7 @@ bool plot_trajectory(const Score& s, const std::string& png_path, const std::str
       }
       cv::rectangle(img, {X(s.samples[i - 1].t), y0}, {X(s.samples[i].t) + 1, y1}, c, cv::FILLED);
     }
-    cv::rectangle(img, {x0, y0}, {x1, y1}, {0, 0, 0}, 1);
-    int vdec = 0;
-    for (const double v : nice_ticks(lo, hi, 5, &vdec)) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.*f", vdec, v);
-      cv::line(img, {x0, Y(v)}, {x1, Y(v)}, {225, 225, 225}, 1);
-      cv::putText(img, buf, {8, Y(v) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-    }
-    cv::putText(img, ylabel, {8, y0 - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+    draw_panel_frame(img, P, ylabel);
     for (int k = 0; k < 3; ++k) {
       for (size_t i = 1; i < s.samples.size(); ++i) {
         cv::line(img, {X(s.samples[i - 1].t), Y(value(i - 1)[k])}, {X(s.samples[i].t), Y(value(i)[k])}, colours[k], 2,
@@ -308,13 +299,7 @@ bool plot_trajectory(const Score& s, const std::string& png_path, const std::str
       cv::putText(img, names[k], {x1 - 260 + 85 * k, y0 + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colours[k], 2,
                   cv::LINE_AA);
     }
-    int tdec = 0;
-    for (const double t : nice_ticks(0.0, t_end, 10, &tdec)) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.*f s", tdec, t);
-      cv::line(img, {X(t), y1}, {X(t), y1 + 4}, {0, 0, 0}, 1);
-      cv::putText(img, buf, {X(t) - 15, y1 + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-    }
+    draw_time_ticks(img, P);
   };
   const char* ang[3] = {"roll", "pitch", "yaw"};
   const char* pos[3] = {"x", "y", "z"};

@@ -1,4 +1,5 @@
-add_executable(controller_tests test_goal.cpp test_object_control.cpp test_scoring.cpp test_run_table.cpp)
+add_executable(controller_tests test_goal.cpp test_object_control.cpp test_scoring.cpp test_run_table.cpp
+                                test_trajectories.cpp)
 target_link_libraries(controller_tests PRIVATE fg::controller fg::modes fg::scoring fg::planner_service GTest::gtest_main ${OpenCV_LIBS})
 gtest_discover_tests(controller_tests PROPERTIES LABELS controller DISCOVERY_TIMEOUT 30)
 

@@ -64,6 +64,8 @@ bool plot_trajectory(const Score& s, const std::string& png_path, const std::str
 // (r, p, y) and (r + 180, 180 - p, y + 180), the one nearer the last. Taken as it comes, a cube on face B
 // (pitch about 90) showed roll and yaw jumping 180 deg and back, though it had not moved.
 std::vector<Eigen::Vector3d> continuous_rpy_deg(const std::vector<Eigen::Quaterniond>& q);
+// The roll/pitch/yaw (deg) of q nearest near_deg, of the same choices (to plot one series beside another).
+Eigen::Vector3d rpy_deg_near(const Eigen::Quaterniond& q, const Eigen::Vector3d& near_deg);
 
 // Axis ticks for a plot: the multiples of a round step (1, 2 or 5 times a power of ten) within [lo, hi], about
 // target of them, and in *decimals the digits after the point their labels need. Empty for a span that is
