@@ -37,27 +37,11 @@ IFS=, read -r -a object_list <<< "$objects"
 for o in "${object_list[@]}"; do
   case "$o" in cube|sphere|truck|duck|bunny) ;; *) echo "fig11.sh: unknown object '$o' (cube, sphere, truck, duck, bunny)" >&2; exit 2 ;; esac
 done
-for a in "${rest[@]+"${rest[@]}"}"; do
-  case "$a" in
-    --object|--goal|--start|--sequence|--seed|--out|--translate|--position)
-      echo "fig11.sh: $a is chosen per trial here; run ./launch.sh for a single task" >&2; exit 2 ;;
-  esac
-done
+. "$here/scripts/trials_lib.sh"
+trials_check_rest fig11.sh "is chosen per trial here; run ./launch.sh for a single task" "${rest[@]+"${rest[@]}"}"
 [ -n "$out" ] || out="$here/runs/fig11-$(date +%Y%m%d-%H%M%S)"
-mkdir -p "$out" || { echo "fig11.sh: cannot create $out" >&2; exit 2; }
-
-clock=(--clock sim) do_build=1
-for a in "${rest[@]+"${rest[@]}"}"; do
-  [ "$a" = "--clock" ] && clock=()
-  [ "$a" = "--no-build" ] && do_build=0
-done
-if [ $do_build -eq 1 ]; then
-  echo "[fig11] installing what is missing and building, once"
-  "$here/scripts/build.sh" || { echo "fig11.sh: the build failed" >&2; exit 1; }
-fi
 # Ctrl-C stops the current trial (launch.sh writes its results) and prints the table of those run so far.
-interrupted=0
-trap 'interrupted=1' INT TERM
+trials_prepare fig11.sh "$out" "${rest[@]+"${rest[@]}"}"
 
 # A uniform draw in [0, 1) from (seed, trial, k): a 64-bit mix in shell arithmetic, so the goals are the
 # same on every machine (awk's rand() differs between awk implementations).

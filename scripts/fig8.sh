@@ -26,28 +26,12 @@ done
 [[ "$trials" =~ ^[0-9]+$ ]] && [ "$trials" -ge 1 ] && [ "$trials" -le 100 ] ||
   { echo "fig8.sh: --trials must be 1-100" >&2; exit 2; }
 [[ "$seed" =~ ^[0-9]{1,15}$ ]] || { echo "fig8.sh: --seed must be a non-negative integer of at most 15 digits" >&2; exit 2; }
-for a in "${rest[@]+"${rest[@]}"}"; do
-  case "$a" in
-    --object|--goal|--start|--sequence|--seed|--out|--translate|--position)
-      echo "fig8.sh: $a is the task's own here (A to B, then 1.8 cm along -y); run ./launch.sh for another task" >&2
-      exit 2 ;;
-  esac
-done
+. "$here/scripts/trials_lib.sh"
+trials_check_rest fig8.sh "is the task's own here (A to B, then 1.8 cm along -y); run ./launch.sh for another task" \
+  "${rest[@]+"${rest[@]}"}"
 [ -n "$out" ] || out="$here/runs/fig8-$(date +%Y%m%d-%H%M%S)"
-mkdir -p "$out" || { echo "fig8.sh: cannot create $out" >&2; exit 2; }
-
-clock=(--clock sim) do_build=1
-for a in "${rest[@]+"${rest[@]}"}"; do
-  [ "$a" = "--clock" ] && clock=()
-  [ "$a" = "--no-build" ] && do_build=0
-done
-if [ $do_build -eq 1 ]; then
-  echo "[fig8] installing what is missing and building, once"
-  "$here/scripts/build.sh" || { echo "fig8.sh: the build failed" >&2; exit 1; }
-fi
 # Ctrl-C stops the current trial (launch.sh writes its results); the table and plot cover those run.
-interrupted=0
-trap 'interrupted=1' INT TERM
+trials_prepare fig8.sh "$out" "${rest[@]+"${rest[@]}"}"
 
 bin="${FG_BUILD_DIR:-$here/build}/bin"
 dirs=()
