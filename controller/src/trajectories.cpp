@@ -101,7 +101,8 @@ RunTrajectory mean_trajectory(const std::vector<RunTrajectory>& runs, double dt)
 }
 
 bool plot_run_trajectories(const std::vector<RunTrajectory>& runs, const std::string& png_path,
-                           const std::string& title) {
+                           const std::string& title, double* mean_until_s) {
+  if (mean_until_s != nullptr) *mean_until_s = -1.0;
   const int W = 1400, H = 930, left = 90, right = 30, top = 50, gap = 60;
   const int panel_h = (H - top - gap - 80) / 2;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -130,43 +131,48 @@ bool plot_run_trajectories(const std::vector<RunTrajectory>& runs, const std::st
       near[i].push_back(rpy_deg_near(runs[i].q[s], ref));
     }
   }
-  auto run_index = [&runs](const RunTrajectory& r) { return static_cast<size_t>(&r - runs.data()); };
   double t_end = 1e-3;
   for (const auto& r : runs) t_end = std::max(t_end, r.t.back());
   const cv::Scalar colours[3] = {{40, 40, 220}, {40, 160, 40}, {220, 90, 30}};  // BGR: x/roll red, y green, z blue
   auto faint = [](const cv::Scalar& c) { return cv::Scalar(0.35 * c[0] + 165, 0.35 * c[1] + 165, 0.35 * c[2] + 165); };
-  auto panel = [&](int y0, const char* ylabel, const char* names[3], auto series) {
+  using Series = std::vector<Eigen::Vector3d>;
+  // series[i]: run i's values; mean_series: the mean's (empty with one run).
+  auto panel = [&](int y0, const char* ylabel, const char* names[3], const std::vector<const Series*>& series,
+                   const Series& mean_series) {
     double lo = 1e9, hi = -1e9;
-    for (const auto& r : runs) {
-      for (const auto& v : series(r)) {
+    for (const Series* s : series) {
+      for (const auto& v : *s) {
         lo = std::min(lo, v.minCoeff());
         hi = std::max(hi, v.maxCoeff());
       }
     }
     const TimePanel P = make_time_panel(left, W - right, y0, y0 + panel_h, lo, hi, t_end);
     draw_panel_frame(img, P, ylabel);
-    auto draw = [&](const RunTrajectory& r, int k, const cv::Scalar& c, int width) {
-      const auto& s = series(r);
+    auto draw = [&](const std::vector<double>& t, const Series& s, int k, const cv::Scalar& c, int width) {
       for (size_t i = 1; i < s.size(); ++i) {
-        cv::line(img, {P.X(r.t[i - 1]), P.Y(s[i - 1][k])}, {P.X(r.t[i]), P.Y(s[i][k])}, c, width, cv::LINE_AA);
+        cv::line(img, {P.X(t[i - 1]), P.Y(s[i - 1][k])}, {P.X(t[i]), P.Y(s[i][k])}, c, width, cv::LINE_AA);
       }
     };
     for (int k = 0; k < 3; ++k) {
-      for (const auto& r : runs) draw(r, k, runs.size() > 1 ? faint(colours[k]) : colours[k], runs.size() > 1 ? 1 : 2);
-      if (!mean.t.empty()) draw(mean, k, colours[k], 3);
+      for (size_t i = 0; i < runs.size(); ++i) {
+        draw(runs[i].t, *series[i], k, runs.size() > 1 ? faint(colours[k]) : colours[k], runs.size() > 1 ? 1 : 2);
+      }
+      if (!mean.t.empty()) draw(mean.t, mean_series, k, colours[k], 3);
       cv::putText(img, names[k], {P.x1 - 260 + 85 * k, y0 + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colours[k], 2,
                   cv::LINE_AA);
     }
     draw_time_ticks(img, P);
   };
+  std::vector<const Series*> angles, positions;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    angles.push_back(&near[i]);
+    positions.push_back(&runs[i].pos);
+  }
   const char* ang[3] = {"roll", "pitch", "yaw"};
   const char* pos[3] = {"x", "y", "z"};
-  panel(top + 20, "orientation, deg (truth)", ang,
-        [&](const RunTrajectory& r) -> const std::vector<Eigen::Vector3d>& {
-          return &r == &mean ? mean.rpy : near[run_index(r)];
-        });
-  panel(top + 20 + panel_h + gap, "position change since the start, mm (truth)", pos,
-        [](const RunTrajectory& r) -> const std::vector<Eigen::Vector3d>& { return r.pos; });
+  panel(top + 20, "orientation, deg (truth)", ang, angles, mean.rpy);
+  panel(top + 20 + panel_h + gap, "position change since the start, mm (truth)", pos, positions, mean.pos);
+  if (mean_until_s != nullptr) *mean_until_s = mean.t.empty() ? -1.0 : mean.t.back();
   char foot[160];
   if (runs.size() > 1) {
     std::snprintf(foot, sizeof foot, "%zu runs, thin; their mean thick, up to the end of the shortest (%.1f s)",

@@ -40,8 +40,7 @@ int do_main(int argc, char** argv) {
   }
   if (title.empty()) title = std::to_string(runs.size()) + " runs, truth";
   double mean_until = -1.0;
-  if (runs.size() > 1) mean_until = controller::mean_trajectory(runs, 0.05).t.back();
-  const bool wrote = controller::plot_run_trajectories(runs, png, title);
+  const bool wrote = controller::plot_run_trajectories(runs, png, title, &mean_until);
   if (!wrote) FG_LOG_ERROR("cannot write %s", png.c_str());
   std::printf("runs=%zu plotted=%zu mean_until_s=%.1f\n", dirs.size(), runs.size(), mean_until);
   if (runs.empty()) return 3;

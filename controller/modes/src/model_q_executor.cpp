@@ -737,7 +737,7 @@ void ModelQExecutor::plan_square_in_grip(double tol, double gain, bool must_reac
     servo_d_ = 0.5 * (cmd_.goal_position[kF3] - cmd_.goal_position[kF4]);
   };
   ph.tick = [this, ok_since, tol, gain, must_reach] {
-    if (std::abs(palm()) > 0.05) return true;  // palm turned (yaw hand-over): not about hand x, skip
+    if (std::abs(palm()) > kSquarePalmTol) return true;  // palm turned (yaw hand-over): not about hand x, skip
     if (!have_pose()) return false;
     const double e = -roll_residual();  // to the nearest square
     if (1e-6 * static_cast<double>(now_ - phase_start_) >= cfg_.square_timeout_s) {
@@ -1338,7 +1338,7 @@ bool ModelQExecutor::plan_square_in_hold() {
   // tilt and y lie on one curve there); a full pinch lifts it 5 mm (0.25 A: 0.6 mm, and 1.5 mm lost in y;
   // controller/modes/README.md).
   if (cfg_.translated_square_current <= 0.0 || object_.yaw_period <= 0.0 || grasp_ != GraspState::kFingers ||
-      !have_pose() || std::abs(palm()) > 0.05 || std::abs(com().y()) < cfg_.translated_hold_y ||
+      !have_pose() || std::abs(palm()) > kSquarePalmTol || std::abs(com().y()) < cfg_.translated_hold_y ||
       std::abs(action_.magnitude) > cfg_.translated_square_max) {
     return false;
   }

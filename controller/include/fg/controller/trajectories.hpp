@@ -32,8 +32,9 @@ RunTrajectory mean_trajectory(const std::vector<RunTrajectory>& runs, double dt)
 
 // Writes a PNG: roll/pitch/yaw (deg) and x/y/z (mm, change since the start) against time, every run thin
 // and the mean thick (when there are two runs or more; each run's angles then drawn as the triple nearest
-// the midpoint of its last drawn sample and the mean). Returns false if it could not be written.
+// the midpoint of its last drawn sample and the mean). *mean_until_s (if given): where the mean ends, s
+// (-1 without one). Returns false if it could not be written.
 bool plot_run_trajectories(const std::vector<RunTrajectory>& runs, const std::string& png_path,
-                           const std::string& title);
+                           const std::string& title, double* mean_until_s = nullptr);
 
 }  // namespace fg::controller

@@ -467,6 +467,8 @@ class ModelQExecutor : public ModeExecutor {
   bool plan_roll_correction(double rem);
   bool plan_square_in_hold();
   static constexpr int kSquaredInHold = 77;  // a roll job's stage once squared in 3-4's hold
+  // rad: 3-4's difference turns the object about hand x only with the palm this near zero (squaring).
+  static constexpr double kSquarePalmTol = 0.05;
   double finger_current() const;  // 3-4's current cap for the running job
 
   // Measurements from the pose history.
