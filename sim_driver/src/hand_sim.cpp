@@ -392,6 +392,25 @@ double HandSim::pad_slip_speed(int finger, bool* in_contact) const {
   return worst;
 }
 
+bool HandSim::pad_contact_point(int finger, Vec3* point) const {
+  const int pad = pad_geom_.at(finger - 1);
+  Vec3 sum{};
+  int n = 0;
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& con = d_->contact[c];
+    const bool mine = (con.geom1 == pad && m_->geom_bodyid[con.geom2] == object_body_) ||
+                      (con.geom2 == pad && m_->geom_bodyid[con.geom1] == object_body_);
+    if (!mine) continue;
+    for (int i = 0; i < 3; ++i) sum[i] += con.pos[i];
+    ++n;
+  }
+  if (n == 0) return false;
+  if (point) {
+    for (int i = 0; i < 3; ++i) (*point)[i] = sum[i] / n;
+  }
+  return true;
+}
+
 double HandSim::object_lowest_z() const {
   double lowest = 1e9;
   for (int g = 0; g < m_->ngeom; ++g) {

@@ -2,6 +2,7 @@
 // sphere and the truck by either opposing pair alone; the duck and the bunny by the rotary pair), with
 // less than 1 mm of slip at the holding pads. Lockstep in-process, no network.
 #include <algorithm>
+#include <cmath>
 #include <ostream>
 
 #include <gtest/gtest.h>
@@ -59,6 +60,29 @@ TEST(Hold, CubeIsHeldByEachOpposingPairAlone) {
   const auto holds = suitable_holds("cube");
   EXPECT_NE(std::find(holds.begin(), holds.end(), HoldPair::kRotaryPair), holds.end());
   EXPECT_NE(std::find(holds.begin(), holds.end(), HoldPair::kPushPair), holds.end());
+}
+
+TEST(Hold, PadContactPointsLieOnTheObjectWhereThePairHoldsIt) {
+  // The sphere (radius 27.5 mm) pinched by the rotary pair: pads 1 and 2 touch it on its surface, on
+  // opposite sides along x; pads 3 and 4 (open) touch nothing.
+  SimConfig c;
+  c.object = "sphere";
+  c.models_dir = FG_SIM_TEST_MODELS_DIR;
+  HandSim sim(c);
+  Vec3 p{};
+  for (int f = 1; f <= 4; ++f) EXPECT_FALSE(sim.pad_contact_point(f, &p)) << "finger " << f << " before the grasp";
+  const HoldResult r = run_hold_trial(&sim, HoldPair::kRotaryPair, 2.0);
+  ASSERT_FALSE(r.dropped);
+  const Vec3 centre = sim.object_state().pose.position;
+  double side[2] = {0.0, 0.0};
+  for (int f = 1; f <= 2; ++f) {
+    ASSERT_TRUE(sim.pad_contact_point(f, &p)) << "finger " << f;
+    const double dx = p[0] - centre[0], dy = p[1] - centre[1], dz = p[2] - centre[2];
+    EXPECT_NEAR(std::sqrt(dx * dx + dy * dy + dz * dz), 0.0275, 0.001) << "finger " << f;
+    side[f - 1] = dx;
+  }
+  EXPECT_LT(side[0] * side[1], 0.0);  // opposite sides
+  for (int f = 3; f <= 4; ++f) EXPECT_FALSE(sim.pad_contact_point(f, &p)) << "finger " << f;
 }
 
 TEST(Hold, OpenHandDropsTheObjectOnceTheStandIsLowered) {

@@ -52,7 +52,12 @@ class Session {
     rig_ = std::make_unique<SimRig>(rc);
     om_ = rig_->object_model();
     ex_ = std::make_unique<ModelQExecutor>(om_, rig_->gait_config());
-    if (o.trace && o.log) ex_->set_trace([this](const std::string& s) { o_.log("    # " + s); });
+    if (o.trace && o.log) {
+      ex_->set_trace([this](const std::string& s) {
+        // A phase's end also says where each pad grips the object (truth, for diagnosis only).
+        o_.log("    # " + s + (s.find(" end ") != std::string::npos ? pad_contacts() : std::string()));
+      });
+    }
     if (start != nullptr) rig_->reset(*start);
     q_canon_ = truth_q();
   }
@@ -68,6 +73,25 @@ class Session {
   }
   bool dropped() const { return rig_->sim().dropped(); }
   const Eigen::Quaterniond& canonical_q() const { return q_canon_; }
+
+  // Height of each pad's contact with the object above its centre of mass, mm (truth; "-" without
+  // contact). A pad that grips a round object below its centre pushes it up as it closes: the sphere's
+  // creep up the pads (controller/modes/README.md, Known limits) shows here.
+  std::string pad_contacts() const {
+    const Eigen::Vector3d c = truth_com();
+    std::string out = " | truth: pad contacts above the com";
+    for (int f = 1; f <= 4; ++f) {
+      fg::sim::Vec3 p{};
+      char buf[32];
+      if (rig_->sim().pad_contact_point(f, &p)) {
+        std::snprintf(buf, sizeof buf, " %d:%+.1f", f, 1e3 * (p[2] - c.z()));
+      } else {
+        std::snprintf(buf, sizeof buf, " %d:-", f);
+      }
+      out += buf;
+    }
+    return out + " mm";
+  }
 
   bool grasp(std::string* why) {
     const StepResult r = rig_->grasp(*ex_, 15.0);

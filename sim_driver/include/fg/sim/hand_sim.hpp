@@ -125,6 +125,9 @@ class HandSim {
   // relative velocity at the contact point projected on the contact plane (rolling and spinning about
   // the normal do not count). 0 without contact; *in_contact tells which.
   double pad_slip_speed(int finger, bool* in_contact = nullptr) const;
+  // Mean position of finger i's (1..4) pad contacts with the object, hand frame, m; false without
+  // contact. Truth, for diagnosis (where on the object each pad grips it).
+  bool pad_contact_point(int finger, Vec3* point) const;
 
   double time() const;
   double timestep() const;
