@@ -22,10 +22,11 @@ if(TARGET fg_sim)
   add_library(fg_modes_sim
     sim/src/sim_rig.cpp
     sim/src/characterize.cpp
+    sim/src/frame_recorder.cpp
   )
   add_library(fg::modes_sim ALIAS fg_modes_sim)
   target_include_directories(fg_modes_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim/include)
-  target_link_libraries(fg_modes_sim PUBLIC fg::modes fg::sim mujoco::mujoco PRIVATE ${OpenCV_LIBS})
+  target_link_libraries(fg_modes_sim PUBLIC fg::modes fg::sim mujoco::mujoco opencv_core PRIVATE fg_sim_render ${OpenCV_LIBS})
 
   add_executable(mode_characterize apps/mode_characterize_main.cpp)
   target_link_libraries(mode_characterize PRIVATE fg::modes_sim fg::modes_config CLI11::CLI11)

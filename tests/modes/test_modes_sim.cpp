@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -196,6 +197,32 @@ TEST(Characterize, JudgesEachAcceptanceCriterionOnItsOwn) {
     }
   });
 }
+TEST(FrameRecorder, RefusesBadOptions) {
+  FrameOptions o;
+  o.dir = "";
+  EXPECT_THROW(FrameRecorder{o}, std::invalid_argument);
+  o.dir = "frames";
+  o.every_s = 0.0;
+  EXPECT_THROW(FrameRecorder{o}, std::invalid_argument);
+  o.every_s = 0.5;
+  o.max_frames = 0;
+  EXPECT_THROW(FrameRecorder{o}, std::invalid_argument);
+}
+
+TEST(FrameRecorder, AFolderItCannotMakeStopsItAndSaysWhy) {
+  // Under a regular file no folder can be made (not even by root): no frame, the reason kept, no sheet.
+  Trial r;
+  FrameOptions o;
+  o.dir = std::string(__FILE__) + "/frames";
+  FrameRecorder rec(o);
+  rec.maybe_capture(r.rig->sim(), "start");
+  EXPECT_EQ(rec.written(), 0);
+  EXPECT_NE(rec.error().find("cannot make the folder"), std::string::npos) << rec.error();
+  std::string why;
+  EXPECT_FALSE(rec.write_sheet(&why));
+  EXPECT_EQ(why, rec.error());
+}
+
 TEST(ModesSim, CanonicalGraspSettlesUnderTheAxle) {
   Trial r;
   grasp(r);

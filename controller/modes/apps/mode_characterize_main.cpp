@@ -68,6 +68,13 @@ int do_main(int argc, char** argv) {
       ->check(CLI::Range(0, 30));
   app.add_flag("--no-noise", no_noise, "pose estimate = truth with latency only (no noise)");
   app.add_flag("-v,--verbose", verbose, "print every step and the executor's decisions");
+  double frames_every = 0.0;
+  int max_frames = 300;
+  app.add_option("--frames-every", frames_every,
+                 "pictures of the hand in motion: one every this many simulated seconds (0: none), captioned with "
+                 "the step and the mode library's phase, into OUT/frames (hand_NNNN.png, hand_sheet.png)")
+      ->check(CLI::Range(0.0, 60.0));
+  app.add_option("--max-frames", max_frames, "at most this many frames")->check(CLI::Range(1, 10000));
   std::string gait_file;
   app.add_option("--gait", gait_file, "JSON file of gait parameters (keys: GaitConfig field names) over the object's");
   CLI11_PARSE(app, argc, argv);
@@ -121,6 +128,14 @@ int do_main(int argc, char** argv) {
     std::fprintf(stderr, "mode_characterize: --out: cannot make the folder '%s'%s%s\n", out.c_str(),
                  ec ? ": " : "", ec ? ec.message().c_str() : "");
     return 3;
+  }
+
+  if (frames_every > 0.0) {
+    fg::modes::FrameOptions fo;
+    fo.dir = out + "/frames";
+    fo.every_s = frames_every;
+    fo.max_frames = max_frames;
+    o.frames = std::make_shared<fg::modes::FrameRecorder>(fo);
   }
 
   fg::modes::CharacterizeResult r;
@@ -201,6 +216,22 @@ int do_main(int argc, char** argv) {
                 r.fig7.empty() ? "" : (" " + out + "/fig7.csv " + out + "/fig7.png").c_str());
   } else {
     std::fprintf(stderr, "mode_characterize: %s\n", why.c_str());
+  }
+  if (o.frames) {
+    // Frames asked for and none made (no GL context, an unwritable folder) is an output not written.
+    std::string fwhy;
+    const bool sheet = o.frames->write_sheet(&fwhy);
+    if (sheet) {
+      std::printf("wrote %d frames %s/hand_NNNN.png and %s/hand_sheet.png%s\n", o.frames->written(),
+                  o.frames->options().dir.c_str(), o.frames->options().dir.c_str(),
+                  o.frames->skipped() > 0 ? (" (" + std::to_string(o.frames->skipped()) + " more past --max-frames)").c_str() : "");
+    }
+    if (!o.frames->error().empty()) {
+      std::fprintf(stderr, "mode_characterize: frames stopped after %d: %s\n", o.frames->written(), o.frames->error().c_str());
+    } else if (!sheet) {
+      std::fprintf(stderr, "mode_characterize: frames: %s\n", fwhy.c_str());
+    }
+    wrote &= sheet && o.frames->error().empty();
   }
   const double yaw = std::min(r.yaw_pos, r.yaw_neg) / kDeg, roll = std::min(r.roll_pos, r.roll_neg) / kDeg;
   const double ytr = std::min(r.y_pos, r.y_neg) * 1e3, ztr = std::min(r.z_pos, r.z_neg) * 1e3;

@@ -93,8 +93,20 @@ class Session {
     return out + " mm";
   }
 
+  // What the frames of this run say it is doing (the block; then the step).
+  void set_label(const std::string& label) { label_ = label; }
+
+  // The rig's observer: a frame when one is due (o_.frames), captioned with the label and the phase.
+  std::function<void(const TickInfo&)> observer() {
+    if (!o_.frames) return {};
+    return [this](const TickInfo&) { o_.frames->maybe_capture(rig_->sim(), label_ + " | " + ex_->phase()); };
+  }
+
   bool grasp(std::string* why) {
-    const StepResult r = rig_->grasp(*ex_, 15.0);
+    const std::string block = label_;
+    label_ = block + ": grasp";
+    const StepResult r = rig_->grasp(*ex_, 15.0, observer());
+    label_ = block;
     if (r.status != Status::kDone || dropped()) {
       if (why) *why = r.status == Status::kFailed ? r.failure : (dropped() ? "dropped" : "grasp timed out");
       return false;
@@ -116,7 +128,13 @@ class Session {
     Action a;
     a.mode = m;
     a.magnitude = magnitude;
-    const StepResult r = rig_->act(*ex_, a, 60.0);
+    const std::string block = label_;
+    char what[64];
+    std::snprintf(what, sizeof(what), ": %s %+.1f %s", mode_name(m), is_rotation(m) ? magnitude / kDeg : magnitude * 1e3,
+                  is_rotation(m) ? "deg" : "mm");
+    label_ = block + what;
+    const StepResult r = rig_->act(*ex_, a, 60.0, observer());
+    label_ = block;
     s.duration = rig_->sim().time() - t0;
     s.twist = relative_twists(truth_q(), q0);
     s.dpos = truth_com() - c0;
@@ -141,6 +159,7 @@ class Session {
   Eigen::Quaterniond q_canon_ = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_start_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero();
+  std::string label_;
 };
 
 void say(const CharacterizeOptions& o, const std::string& s) {
@@ -179,6 +198,7 @@ BlockResult run_block(const CharacterizeOptions& o, const std::string& suite, co
   BlockResult b;
   say(o, "block " + name);
   Session s(o, seed, v, start);
+  s.set_label(name);
   std::string why;
   if (!s.grasp(&why)) {
     say(o, "  grasp FAILED: " + why);
@@ -469,6 +489,7 @@ void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
       rec.method = "stand";
       rec.perturbation = p;
       Session s(o, o.seed + 100 + k, Variation{}, nullptr);
+      s.set_label(std::string("fig7 stand ") + axes[ai] + fmt(" %+.2f rad", p));
       Eigen::Vector3d ax = Eigen::Vector3d::Zero();
       ax[ai] = 1.0;
       const fg::sim::Pose start = perturbed_start(s.rig().canonical_start(), Eigen::Quaterniond(Eigen::AngleAxisd(p, ax)),
@@ -510,6 +531,7 @@ void run_fig7_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
       rec.method = "palm";
       rec.perturbation = p;
       Session s(o, o.seed + 200 + k, Variation{}, nullptr);
+      s.set_label(fmt("fig7 palm z %+.2f rad", p));
       std::string why;
       bool ok = s.grasp(&why);
       if (ok && std::abs(p) > 1e-6) {
@@ -549,6 +571,7 @@ void run_acceptance_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
   {
     say(o, "block mixed (yaw +90, roll +90, yaw -90, roll -90) x 3, closed on the pose estimate");
     Session s(o, o.seed + 7, Variation{}, nullptr);
+    s.set_label("mixed");
     std::string why;
     if (!s.grasp(&why)) {
       ++r->failures;

@@ -12,12 +12,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "fg/modes/frame_recorder.hpp"
 #include "fg/modes/sim_rig.hpp"
 
 namespace fg::modes {
@@ -84,6 +86,9 @@ struct CharacterizeOptions {
   int min_latency_frames = 0, max_latency_frames = 0;
   std::optional<GaitConfig> gait;  // gait parameters of every run (unset: gait_for(object))
   std::vector<std::pair<Mode, double>> sequence;  // the sequence suite's steps (rad, m)
+  // Pictures of the hand in motion through every run (unset: none), captioned with the block, the step
+  // and the mode library's phase.
+  std::shared_ptr<FrameRecorder> frames;
 };
 
 struct CharacterizeResult {
