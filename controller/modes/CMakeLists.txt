@@ -29,7 +29,7 @@ if(TARGET fg_sim)
   target_link_libraries(fg_modes_sim PUBLIC fg::modes fg::sim mujoco::mujoco opencv_core PRIVATE fg_sim_render ${OpenCV_LIBS})
 
   add_executable(mode_characterize apps/mode_characterize_main.cpp)
-  target_link_libraries(mode_characterize PRIVATE fg::modes_sim fg::modes_config CLI11::CLI11)
+  target_link_libraries(mode_characterize PRIVATE fg::modes_sim fg::modes_config fg::scoring CLI11::CLI11)
   if(TARGET fg_assets)
     add_dependencies(mode_characterize fg_assets)
   endif()

@@ -31,11 +31,12 @@ if(TARGET fg_modes_sim)
   add_test(NAME modes.mode_characterize.bad_sequence COMMAND mode_characterize --object cube --seed 1 --sequence "yaw:90,pitch:5")
   set_tests_properties(modes.mode_characterize.bad_sequence PROPERTIES LABELS modes
                        PASS_REGULAR_EXPRESSION "mode_characterize: --sequence: bad sequence item 'pitch:5'")
-  # Pictures of the hand in motion: a grasp and a 10 deg yaw (about 3 s simulated) at 2 frames a second.
-  add_test(NAME modes.mode_characterize.frames
+  # A sequence's pictures: the hand in motion through a grasp and a 10 deg yaw (about 3 s simulated) at 2
+  # frames a second, and the trajectory table and plot.
+  add_test(NAME modes.mode_characterize.frames_and_trajectory
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:mode_characterize> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/frames_run
-                   -DMIN_FRAMES=5 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_frames.cmake)
-  set_tests_properties(modes.mode_characterize.frames PROPERTIES LABELS modes TIMEOUT 120)
+                   -DMIN_FRAMES=5 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_sequence_outputs.cmake)
+  set_tests_properties(modes.mode_characterize.frames_and_trajectory PROPERTIES LABELS modes TIMEOUT 120)
   add_test(NAME modes.mode_characterize.bad_frames_every
            COMMAND mode_characterize --object cube --seed 1 --frames-every -1)
   set_tests_properties(modes.mode_characterize.bad_frames_every PROPERTIES LABELS modes TIMEOUT 10

@@ -16,10 +16,12 @@
 #include <CLI/CLI.hpp>
 
 #include "fg/common/main_guard.hpp"
+#include "fg/controller/scoring.hpp"
 #include "fg/modes/characterize.hpp"
 #include "fg/modes/gait_config_io.hpp"
 #include "fg/modes/model_q_modes.hpp"
 #include "fg/sim/hand_sim.hpp"
+#include "fglcm/plan_t.hpp"
 
 namespace {
 
@@ -216,6 +218,38 @@ int do_main(int argc, char** argv) {
                 r.fig7.empty() ? "" : (" " + out + "/fig7.csv " + out + "/fig7.png").c_str());
   } else {
     std::fprintf(stderr, "mode_characterize: %s\n", why.c_str());
+  }
+  if (!r.trajectory.empty()) {
+    // The sequence's run against time, as the stack's runs are plotted (scoring's trajectory table and
+    // plot; build/bin/plot_trajectories reads the table too).
+    fg::controller::Score sc;
+    sc.samples.reserve(r.trajectory.size());
+    for (const auto& p : r.trajectory) {
+      fg::controller::TrajectorySample t;
+      t.t = p.t;
+      t.truth_r = p.truth_q;
+      t.truth_t = p.truth_p;
+      t.has_estimate = p.has_estimate;
+      t.est_r = p.est_q;
+      t.est_t = p.est_p;
+      static_assert(static_cast<int>(fg::modes::Mode::kRotZ) == fglcm::plan_t::MODE_ROT_Z &&
+                        static_cast<int>(fg::modes::Mode::kRotX) == fglcm::plan_t::MODE_ROT_X &&
+                        static_cast<int>(fg::modes::Mode::kTransY) == fglcm::plan_t::MODE_TRANS_Y &&
+                        static_cast<int>(fg::modes::Mode::kTransZ) == fglcm::plan_t::MODE_TRANS_Z,
+                    "Mode's values are plan_t's MODE_*");
+      t.mode = static_cast<int8_t>(p.mode);
+      sc.samples.push_back(t);
+    }
+    const bool ok = fg::controller::write_trajectory_csv(sc, out + "/trajectory.csv") &&
+                    fg::controller::plot_trajectory(sc, out + "/trajectory.png",
+                                                    "mode_characterize " + o.object + ": " + sequence +
+                                                        " (truth solid, estimate dotted)");
+    if (ok) {
+      std::printf("wrote %s/trajectory.csv %s/trajectory.png\n", out.c_str(), out.c_str());
+    } else {
+      std::fprintf(stderr, "mode_characterize: cannot write %s/trajectory.csv or .png\n", out.c_str());
+    }
+    wrote &= ok;
   }
   if (o.frames) {
     // Frames asked for and none made (no GL context, an unwritable folder) is an output not written.

@@ -96,10 +96,27 @@ class Session {
   // What the frames of this run say it is doing (the block; then the step).
   void set_label(const std::string& label) { label_ = label; }
 
-  // The rig's observer: a frame when one is due (o_.frames), captioned with the label and the phase.
+  // Every control tick from here on goes into *out (truth, estimate, mode), until set to nullptr.
+  void record_into(std::vector<TracePoint>* out) { record_ = out; }
+
+  // The rig's observer: a frame when one is due (o_.frames), captioned with the label and the phase; the
+  // tick into the recording.
   std::function<void(const TickInfo&)> observer() {
-    if (!o_.frames) return {};
-    return [this](const TickInfo&) { o_.frames->maybe_capture(rig_->sim(), label_ + " | " + ex_->phase()); };
+    if (!o_.frames && record_ == nullptr) return {};
+    return [this](const TickInfo& t) {
+      if (o_.frames) o_.frames->maybe_capture(rig_->sim(), label_ + " | " + ex_->phase());
+      if (record_ != nullptr) {
+        TracePoint p;
+        p.t = t.time;
+        p.truth_q = to_eigen(t.truth.pose.orientation);
+        p.truth_p = Eigen::Vector3d(t.truth.pose.position[0], t.truth.pose.position[1], t.truth.pose.position[2]);
+        p.has_estimate = t.estimate.valid;
+        p.est_q = t.estimate.orientation;
+        p.est_p = t.estimate.position;
+        p.mode = mode_;
+        record_->push_back(p);
+      }
+    };
   }
 
   bool grasp(std::string* why) {
@@ -133,7 +150,9 @@ class Session {
     std::snprintf(what, sizeof(what), ": %s %+.1f %s", mode_name(m), is_rotation(m) ? magnitude / kDeg : magnitude * 1e3,
                   is_rotation(m) ? "deg" : "mm");
     label_ = block + what;
+    mode_ = m;
     const StepResult r = rig_->act(*ex_, a, 60.0, observer());
+    mode_ = Mode::kNone;
     label_ = block;
     s.duration = rig_->sim().time() - t0;
     s.twist = relative_twists(truth_q(), q0);
@@ -160,6 +179,8 @@ class Session {
   Eigen::Quaterniond q_start_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d com_start_ = Eigen::Vector3d::Zero();
   std::string label_;
+  std::vector<TracePoint>* record_ = nullptr;
+  Mode mode_ = Mode::kNone;
 };
 
 void say(const CharacterizeOptions& o, const std::string& s) {
@@ -187,6 +208,7 @@ std::string step_line(const StepRecord& s) {
 // Runs a block: fresh session, grasp, then the steps; stops at the first failure. Appends the records.
 struct BlockResult {
   std::vector<StepRecord> steps;
+  std::vector<TracePoint> trajectory;  // with record: every control tick of the block
   bool grasped = false;
   bool dropped = false;
   int failures = 0;
@@ -194,11 +216,12 @@ struct BlockResult {
 
 BlockResult run_block(const CharacterizeOptions& o, const std::string& suite, const std::string& name,
                       const std::vector<std::pair<Mode, double>>& seq, uint64_t seed, int run = 0,
-                      const Variation& v = {}, const fg::sim::Pose* start = nullptr) {
+                      const Variation& v = {}, const fg::sim::Pose* start = nullptr, bool record = false) {
   BlockResult b;
   say(o, "block " + name);
   Session s(o, seed, v, start);
   s.set_label(name);
+  if (record) s.record_into(&b.trajectory);
   std::string why;
   if (!s.grasp(&why)) {
     say(o, "  grasp FAILED: " + why);
@@ -408,9 +431,10 @@ void run_random_suite(const CharacterizeOptions& o, CharacterizeResult* r, int r
 }
 
 void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
-  absorb_block(run_block(o, "sequence", "sequence of " + std::to_string(o.sequence.size()) + " steps", o.sequence,
-                         o.seed),
-               r);
+  BlockResult b = run_block(o, "sequence", "sequence of " + std::to_string(o.sequence.size()) + " steps", o.sequence,
+                            o.seed, 0, Variation{}, nullptr, true);
+  r->trajectory = std::move(b.trajectory);
+  absorb_block(b, r);
   time_per_90(r, "sequence");
 }
 

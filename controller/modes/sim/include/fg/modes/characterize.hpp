@@ -91,6 +91,18 @@ struct CharacterizeOptions {
   std::shared_ptr<FrameRecorder> frames;
 };
 
+// One control tick of the sequence suite's run: simulator truth (the object's body frame), the pose
+// estimate the mode library had then, and the mode of the step under way (kNone in the grasp).
+struct TracePoint {
+  double t = 0.0;  // simulated s
+  Eigen::Quaterniond truth_q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d truth_p = Eigen::Vector3d::Zero();
+  bool has_estimate = false;
+  Eigen::Quaterniond est_q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d est_p = Eigen::Vector3d::Zero();
+  Mode mode = Mode::kNone;
+};
+
 struct CharacterizeResult {
   std::vector<StepRecord> steps;
   std::vector<Fig7Record> fig7;
@@ -110,6 +122,7 @@ struct CharacterizeResult {
   // The random suite: sequences run, with a drop, with a step that failed (refused or stopped, held).
   int random_sequences = 0, random_drops = 0, random_failures = 0;
   std::vector<std::string> notes;
+  std::vector<TracePoint> trajectory;  // the sequence suite's run, every control tick (other suites: empty)
 };
 
 void run_steps_suite(const CharacterizeOptions& o, CharacterizeResult* r);

@@ -1,5 +1,6 @@
 # Runs mode_characterize with --frames-every on a short sequence and fails unless it exits 0, its last
-# line is the key=value figures, and it wrote at least MIN_FRAMES captioned frames and their contact sheet.
+# line is the key=value figures, it wrote at least MIN_FRAMES captioned frames and their contact sheet,
+# and the sequence's trajectory table (a row per control tick, the yaw step's mode in it) and plot.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} --object cube --seed 1 --sequence "yaw:+10" --frames-every 0.5 --out ${OUT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 100)
@@ -25,4 +26,23 @@ foreach(f ${OUT}/frames/hand_0000.png ${OUT}/frames/hand_sheet.png)
     message(FATAL_ERROR "${f} is ${size} bytes: not a picture")
   endif()
 endforeach()
-message(STATUS "${n} frames: ${last}")
+file(STRINGS ${OUT}/trajectory.csv rows)
+list(LENGTH rows nrows)
+list(GET rows 0 header)
+if(NOT header MATCHES "^t_s,phase,mode,goal_index,truth_roll_deg,")
+  message(FATAL_ERROR "trajectory.csv: header '${header}'")
+endif()
+# About 3 s of simulated time at the 60 Hz control rate.
+if(nrows LESS 120)
+  message(FATAL_ERROR "trajectory.csv has ${nrows} rows, expected a row per control tick")
+endif()
+list(FILTER rows INCLUDE REGEX "^[0-9.]+,0,1,")
+list(LENGTH rows nyaw)
+if(nyaw LESS 5)
+  message(FATAL_ERROR "trajectory.csv: ${nyaw} rows in the yaw mode (1)")
+endif()
+file(SIZE ${OUT}/trajectory.png size)
+if(size LESS 5000)
+  message(FATAL_ERROR "trajectory.png is ${size} bytes")
+endif()
+message(STATUS "${n} frames, ${nrows} trajectory rows (${nyaw} in yaw): ${last}")
