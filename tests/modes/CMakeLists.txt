@@ -41,6 +41,15 @@ if(TARGET fg_modes_sim)
            COMMAND mode_characterize --object cube --seed 1 --frames-every -1)
   set_tests_properties(modes.mode_characterize.bad_frames_every PROPERTIES LABELS modes TIMEOUT 10
                        PASS_REGULAR_EXPRESSION "--frames-every: Value -1 not in range")
+  # A user sequence with the physics varied: the block says the variation; other suites refuse the flag.
+  add_test(NAME modes.mode_characterize.randomise
+           COMMAND mode_characterize --object cube --seed 3 --sequence "yaw:+5" --randomise --out ${CMAKE_CURRENT_BINARY_DIR}/rand_run)
+  set_tests_properties(modes.mode_characterize.randomise PROPERTIES LABELS modes TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "block sequence of 1 steps \\(mass x[01][.][0-9][0-9], friction x[01][.][0-9][0-9], pads x")
+  add_test(NAME modes.mode_characterize.randomise_refused
+           COMMAND mode_characterize --object cube --seed 3 --suite steps --randomise)
+  set_tests_properties(modes.mode_characterize.randomise_refused PROPERTIES LABELS modes TIMEOUT 10
+                       PASS_REGULAR_EXPRESSION "--randomise is for the sequence and random suites")
   # A short user sequence end to end: the table, the outputs and the last line.
   add_test(NAME modes.mode_characterize.sequence
            COMMAND mode_characterize --object cube --seed 1 --sequence "yaw:+5x2,z:+2" --out ${CMAKE_CURRENT_BINARY_DIR}/seq_run)

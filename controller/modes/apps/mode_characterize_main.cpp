@@ -70,6 +70,9 @@ int do_main(int argc, char** argv) {
       ->check(CLI::Range(0, 30));
   app.add_flag("--no-noise", no_noise, "pose estimate = truth with latency only (no noise)");
   app.add_flag("-v,--verbose", verbose, "print every step and the executor's decisions");
+  app.add_flag("--randomise", o.randomise,
+               "the sequence and random suites' runs with the object's mass and friction, the pads' and the "
+               "tendons' friction varied as in the acceptance suite's randomised runs (seeded per run)");
   double frames_every = 0.0;
   int max_frames = 300;
   app.add_option("--frames-every", frames_every,
@@ -94,6 +97,11 @@ int do_main(int argc, char** argv) {
     }
   } else if (suite == "sequence") {
     std::fprintf(stderr, "mode_characterize: --suite sequence needs --sequence\n");
+    return 2;
+  }
+  if (o.randomise && suite != "sequence" && suite != "random") {
+    std::fprintf(stderr, "mode_characterize: --randomise is for the sequence and random suites (the acceptance "
+                         "suite has its own randomised runs)\n");
     return 2;
   }
   if (out.empty()) out = "runs/mode_characterize-" + o.object + "-s" + std::to_string(o.seed);

@@ -316,6 +316,19 @@ Variation random_variation(std::mt19937_64& rng) {
   return v;
 }
 
+// o.randomise: the variation of the run seeded `seed`, said in `name`; else none.
+Variation run_variation(const CharacterizeOptions& o, uint64_t seed, std::string* name) {
+  if (!o.randomise) return {};
+  std::mt19937_64 rng(seed);
+  const Variation v = random_variation(rng);
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), " (mass x%.2f, friction x%.2f, pads x%.2f %.2f %.2f %.2f, tendon friction %.2f N)",
+                v.mass_scale, v.object_friction_scale, v.pad_friction_scale[0], v.pad_friction_scale[1],
+                v.pad_friction_scale[2], v.pad_friction_scale[3], v.tendon_frictionloss);
+  *name += buf;
+  return v;
+}
+
 fg::sim::Pose perturbed_start(const fg::sim::Pose& canonical, const Eigen::Quaterniond& dq, const Eigen::Vector3d& dp,
                               const ObjectModel& om) {
   // Rotate about the centre of mass, keep the centre of mass where the canonical start has it.
@@ -421,8 +434,10 @@ void run_random_suite(const CharacterizeOptions& o, CharacterizeResult* r, int r
       text += (text.empty() ? "" : ",") + std::string(mode_name(m)) + ":" +
               fmt("%.0f", rotation ? v / kDeg : v * 1e3);
     }
-    const BlockResult b = run_block(o, "random", fmt("random sequence %.0f: ", run) + text, seq,
-                                    o.seed * 100000 + static_cast<uint64_t>(run), run);
+    const uint64_t seed = o.seed * 100000 + static_cast<uint64_t>(run);
+    std::string name = fmt("random sequence %.0f: ", run) + text;
+    const Variation v = run_variation(o, seed, &name);
+    const BlockResult b = run_block(o, "random", name, seq, seed, run, v);
     ++r->random_sequences;
     r->random_drops += b.dropped ? 1 : 0;
     r->random_failures += (b.failures > 0 && !b.dropped) ? 1 : 0;
@@ -431,8 +446,9 @@ void run_random_suite(const CharacterizeOptions& o, CharacterizeResult* r, int r
 }
 
 void run_sequence_suite(const CharacterizeOptions& o, CharacterizeResult* r) {
-  BlockResult b = run_block(o, "sequence", "sequence of " + std::to_string(o.sequence.size()) + " steps", o.sequence,
-                            o.seed, 0, Variation{}, nullptr, true);
+  std::string name = "sequence of " + std::to_string(o.sequence.size()) + " steps";
+  const Variation v = run_variation(o, o.seed, &name);
+  BlockResult b = run_block(o, "sequence", name, o.sequence, o.seed, 0, v, nullptr, true);
   r->trajectory = std::move(b.trajectory);
   absorb_block(b, r);
   time_per_90(r, "sequence");

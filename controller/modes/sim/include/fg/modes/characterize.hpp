@@ -86,6 +86,9 @@ struct CharacterizeOptions {
   int min_latency_frames = 0, max_latency_frames = 0;
   std::optional<GaitConfig> gait;  // gait parameters of every run (unset: gait_for(object))
   std::vector<std::pair<Mode, double>> sequence;  // the sequence suite's steps (rad, m)
+  // The sequence and random suites' runs with the object's mass and friction, the pads' friction and
+  // the tendons' friction varied as in the acceptance suite's randomised runs (seeded per run).
+  bool randomise = false;
   // Pictures of the hand in motion through every run (unset: none), captioned with the block, the step
   // and the mode library's phase.
   std::shared_ptr<FrameRecorder> frames;
