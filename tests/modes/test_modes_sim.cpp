@@ -2,6 +2,7 @@
 // status, 60 Hz control, pose estimates with tracker-like noise and latency): the canonical grasp, yaw
 // steps with and without a regrasp, roll steps, y and z translation, and bad inputs mid-run. Every check
 // is on simulator truth.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -745,6 +746,85 @@ TEST(ModesSim, AFingerRollThatReachedItsGoalIsNotFailedForTheRoomItLacks) {
     return m.find("no room for another stroke") != std::string::npos;
   });
   EXPECT_TRUE(ended_in_the_band) << "the case this test is about did not arise (the roll ended otherwise)";
+}
+
+// The sphere's rolls creep it up the pads (about 22 mm in a +90 deg roll from the grasp, seed 1); z
+// steps down lower it again through 1-2's loosened pinch (three of 5 mm: about 8 mm, seed 1). 3-4's
+// slip-controlled lowering, the other objects' z step, stops at its grip floor there: the same steps
+// took it less than 1 mm down (the first take lifted it 2.6 mm).
+double sphere_z_step_after_a_roll(const GaitConfig& gait, std::vector<std::string>* trace) {
+  SimRig rig(at_stack_latency(1, "sphere"));
+  ModelQExecutor ex(rig.object_model(), gait);
+  EXPECT_EQ(rig.grasp(ex).status, Status::kDone);
+  const double z_grasp = rig.sim().object_state().pose.position[2];
+  EXPECT_EQ(rig.act(ex, {Mode::kRotX, 90 * kDeg}).status, Status::kDone);
+  const double z0 = rig.sim().object_state().pose.position[2];
+  EXPECT_GT(z0 - z_grasp, 0.010) << "the roll did not creep the sphere up: the case this test is about did not arise";
+  if (trace) ex.set_trace([trace](const std::string& m) { trace->push_back(m); });
+  for (int k = 0; k < 3; ++k) {  // as the recovery asks: 5 mm steps, each ending where it got
+    const StepResult s = rig.act(ex, {Mode::kTransZ, -0.005});
+    EXPECT_NE(s.status, Status::kRunning);
+  }
+  EXPECT_FALSE(rig.sim().dropped());
+  return rig.sim().object_state().pose.position[2] - z0;
+}
+
+TEST(ModesSim, ASphereCreptUpThePadsIsLoweredThroughTheLoosenedPinch) {
+  std::vector<std::string> trace;
+  const double dz = sphere_z_step_after_a_roll(gait_for("sphere"), &trace);
+  EXPECT_LT(dz, -0.004) << "lowered " << 1e3 * dz << " mm";
+  EXPECT_GT(dz, -0.016) << "lowered " << 1e3 * dz << " mm in three 5 mm steps";
+  EXPECT_TRUE(std::any_of(trace.begin(), trace.end(), [](const std::string& m) { return m.find("z sag") != std::string::npos; }));
+  GaitConfig old = gait_for("sphere");
+  old.z_sag_current = 0.0;
+  const double dz_old = sphere_z_step_after_a_roll(old, nullptr);
+  EXPECT_GT(dz_old, -0.001) << "3-4's lowering took it " << 1e3 * dz_old << " mm down: the case this test is about is gone";
+}
+
+TEST(ModesSim, FromWhereTheGraspLeftItTheSphereIsLoweredBy3And4) {
+  // No creep to undo: 1-2 are not loosened (the sag stops 1 mm above the grasp's height); 3-4 take it
+  // and lower it to their grip floor, as before the sag existed (about 3 mm), and it is not dropped.
+  SimRig rig(at_stack_latency(2, "sphere"));
+  ModelQExecutor ex(rig.object_model(), gait_for("sphere"));
+  ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+  const double z0 = rig.sim().object_state().pose.position[2];
+  std::vector<std::string> trace;
+  ex.set_trace([&](const std::string& m) { trace.push_back(m); });
+  for (int k = 0; k < 3; ++k) {
+    const StepResult s = rig.act(ex, {Mode::kTransZ, -0.005});
+    EXPECT_NE(s.status, Status::kRunning);
+  }
+  const double dz = rig.sim().object_state().pose.position[2] - z0;
+  EXPECT_LT(dz, -0.001) << "lowered " << 1e3 * dz << " mm";
+  EXPECT_GT(dz, -0.006) << "lowered " << 1e3 * dz << " mm: past 3-4's grip floor";
+  EXPECT_FALSE(rig.sim().dropped());
+  EXPECT_TRUE(std::none_of(trace.begin(), trace.end(), [](const std::string& m) { return m.find("z sag") != std::string::npos; }));
+}
+
+TEST(ModesSim, AFingerRollAtTheCreepBoundEndsShortForTheRecovery) {
+  // After a -90 deg yaw a +90 deg roll creeps the sphere to the bound 60-70 deg on (seed 1). It ends
+  // there, done and short, so that the controller's recovery can lower it; with the option off it fails.
+  for (const bool end_short : {true, false}) {
+    SCOPED_TRACE(end_short ? "ending short" : "failing");
+    SimRig rig(at_stack_latency(1, "sphere"));
+    GaitConfig gait = gait_for("sphere");
+    gait.finger_roll_end_short = end_short;
+    ModelQExecutor ex(rig.object_model(), gait);
+    ASSERT_EQ(rig.grasp(ex).status, Status::kDone);
+    ASSERT_EQ(rig.act(ex, {Mode::kRotZ, -90 * kDeg}).status, Status::kDone);
+    const Eigen::Quaterniond q0 = to_eigen(rig.sim().object_state().pose.orientation);
+    const StepResult s = rig.act(ex, {Mode::kRotX, 90 * kDeg});
+    const double turned = relative_twists(to_eigen(rig.sim().object_state().pose.orientation), q0).x();
+    EXPECT_FALSE(rig.sim().dropped());
+    if (end_short) {
+      EXPECT_EQ(s.status, Status::kDone) << s.failure;
+      EXPECT_GT(turned, 45 * kDeg);
+      EXPECT_LT(turned, 85 * kDeg) << "the roll got there: the case this test is about did not arise";
+    } else {
+      EXPECT_EQ(s.status, Status::kFailed);
+      EXPECT_NE(s.failure.find("crept along the pads"), std::string::npos) << s.failure;
+    }
+  }
 }
 
 // A y step of the sphere with the palm turned keeps its yaw: 3-4 take it as it is (translate_palm_back

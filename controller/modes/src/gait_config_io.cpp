@@ -8,7 +8,7 @@ namespace fg::modes {
 
 // A field added to (or removed from) GaitConfig changes its size: bind it below (under its own name),
 // then update this number. The round-trip test checks that every bound key lands in its own field.
-static_assert(sizeof(GaitConfig) == 1024, "GaitConfig changed: bind the new field in bind_gait()");
+static_assert(sizeof(GaitConfig) == 1096, "GaitConfig changed: bind the new field in bind_gait()");
 
 void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("pair_open", &g->pair_open, "");
@@ -81,6 +81,7 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("slip_floor_hold_s", &g->slip_floor_hold_s, "");
   b.add("slip_floor_progress", &g->slip_floor_progress, "");
   b.add("z_floor_regrips", &g->z_floor_regrips, "");
+  b.add("z_min_below_grasp", &g->z_min_below_grasp, "");
   b.add("z_min_below_settle", &g->z_min_below_settle, "");
   b.add("servo_min_below_contact", &g->servo_min_below_contact, "");
   b.add("axle_z", &g->axle_z, "");
@@ -132,6 +133,14 @@ void bind_gait(fg::ConfigBinder& b, GaitConfig* g) {
   b.add("finger_roll_pair_current", &g->finger_roll_pair_current, "");
   b.add("finger_roll_hold_current", &g->finger_roll_hold_current, "");
   b.add("finger_roll_release_speed", &g->finger_roll_release_speed, "");
+  b.add("finger_roll_end_short", &g->finger_roll_end_short, "");
+  b.add("z_sag_current", &g->z_sag_current, "");
+  b.add("z_sag_hold_current", &g->z_sag_hold_current, "");
+  b.add("z_sag_s", &g->z_sag_s, "");
+  b.add("z_sag_open", &g->z_sag_open, "");
+  b.add("z_sag_tol", &g->z_sag_tol, "");
+  b.add("z_sag_floor", &g->z_sag_floor, "");
+  b.add("z_sag_cycles", &g->z_sag_cycles, "");
   b.add("rest_angular_speed", &g->rest_angular_speed, "");
   b.add("rest_linear_speed", &g->rest_linear_speed, "");
   b.add("pose_timeout_s", &g->pose_timeout_s, "");

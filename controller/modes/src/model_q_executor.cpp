@@ -1257,6 +1257,11 @@ bool ModelQExecutor::plan_next_finger_roll() {
                               rem * 180 / M_PI, 1e3 * (c.z() - axle_z_)));
         return false;
       }
+      if (cfg_.finger_roll_end_short && cycles_ > 0) {
+        if (trace_) trace(fmt("finger roll: y %.1f mm, %.1f mm above the axle after %.1f of %.1f deg: ends short", 1e3 * c.y(),
+                              1e3 * (c.z() - axle_z_), progress_ * 180 / M_PI, action_.magnitude * 180 / M_PI));
+        return false;
+      }
       fail(fmt("finger roll: the object has crept along the pads (y %.1f mm, %.1f mm above the axle); stopped, "
                "1-2 pinching", 1e3 * c.y(), 1e3 * (c.z() - axle_z_)));
       return false;
@@ -1328,6 +1333,48 @@ bool ModelQExecutor::plan_next_finger_roll() {
   };
   phases_.push_back(std::move(mark));
   plan_wait_rest("roll: rest", 0.1, 1.0);
+  return true;
+}
+
+bool ModelQExecutor::plan_next_sag() {
+  // z down by 1-2 loosening (z_sag_current): one cycle per call, the object in 1-2's pinch throughout.
+  double target = start_com_.z() + action_.magnitude;
+  if (std::isfinite(grasp_com_z_)) target = std::max(target, grasp_com_z_ + cfg_.z_sag_floor);
+  if (!have_pose()) return false;
+  const double z = com().z();
+  if (stage_ > 0 && trace_) trace(fmt("z sag %d: %.1f mm above the target", stage_, 1e3 * (z - target)));
+  if (z - target < cfg_.z_sag_tol) return false;
+  if (stage_ > 1 && sag_last_z_ - z < 0.0003) return false;  // no progress: the step ends short
+  if (stage_ >= cfg_.z_sag_cycles) return false;
+  sag_last_z_ = z;
+  ++stage_;
+  auto p0 = std::make_shared<double>(0.0);
+  Phase sag;
+  sag.name = "z: 1-2 loosened";
+  sag.max_s = cfg_.z_sag_s;
+  sag.enter = [this, p0] { *p0 = motors_.position[kPair]; };
+  sag.tick = [this, p0, target] {
+    if (!have_pose()) return true;
+    if (com().z() - target < cfg_.z_sag_tol || motors_.position[kPair] - *p0 < -cfg_.z_sag_open) return true;
+    set_pair(cfg_.pair_close_goal, cfg_.z_sag_current, cfg_.pair_speed);
+    return false;
+  };
+  phases_.push_back(std::move(sag));
+  Phase back;
+  back.name = "z: 1-2 pinch again";
+  back.min_s = 0.15;
+  back.max_s = 0.3;
+  back.enter = [this] { set_pair(cfg_.pair_close_goal, cfg_.z_sag_hold_current, cfg_.pair_speed); };
+  back.tick = [] { return true; };
+  phases_.push_back(std::move(back));
+  plan_wait_rest("z: rest", 0.1, 1.0);
+  Phase mark;
+  mark.name = "z: lowered";
+  mark.tick = [this] {
+    settled_ = true;  // it hangs in 1-2's pinch, as a finger roll leaves it
+    return true;
+  };
+  phases_.push_back(std::move(mark));
   return true;
 }
 
@@ -1451,6 +1498,7 @@ bool ModelQExecutor::plan_next() {
         }
         return true;
       }
+      if (have_pose()) grasp_com_z_ = com().z();
       return false;
     case Job::kSettle:
       if (stage_ == 0) {
@@ -1568,7 +1616,20 @@ bool ModelQExecutor::plan_next() {
     case Job::kTransY:
     case Job::kTransZ: {
       const bool y = job_ == Job::kTransY;
-      const double z_floor = axle_z_ - cfg_.settle_drop - cfg_.z_min_below_settle;
+      if (!y && action_.magnitude < 0.0 && cfg_.z_sag_current > 0.0) {
+        // Held by 1-2 (as a roll or a yaw leaves it), through their loosened pinch down to the sag floor;
+        // held by 3-4 (a translation's hold), or from that floor, by 3-4's slip-controlled lowering below.
+        if (stage_ == 0) {
+          z_by_sag_ = plan_grasp_ == GraspState::kPair &&
+                      (!have_pose() || !std::isfinite(grasp_com_z_) ||
+                       com().z() - (grasp_com_z_ + cfg_.z_sag_floor) > cfg_.z_sag_tol);
+        }
+        if (z_by_sag_) return plan_next_sag();
+      }
+      double z_floor = axle_z_ - cfg_.settle_drop - cfg_.z_min_below_settle;
+      if (cfg_.z_min_below_grasp > 0.0 && std::isfinite(grasp_com_z_)) {
+        z_floor = std::max(z_floor, grasp_com_z_ - cfg_.z_min_below_grasp);
+      }
       const Eigen::Vector2d t(start_com_.y() + (y ? action_.magnitude : 0.0),
                               std::max(std::min(start_com_.z(), z_floor), start_com_.z() + (y ? 0.0 : action_.magnitude)));
       if (stage_ == 0 && trace_ && !y && t.y() > start_com_.z() + action_.magnitude + 1e-4) {

@@ -40,6 +40,14 @@ GaitConfig gait_for(const std::string& name) {
     // A regrip at that floor and a second descent from the fresh take ran away and dropped it (seed 1,
     // the characterization's z block, 12 mm down).
     g.z_floor_regrips = 0;
+    // Its rolls creep it up the pads (controller/modes/README.md, Known limits); a z step down lowers it
+    // through 1-2's loosened pinch, and a roll at the creep bound ends short, so that the recovery's z
+    // steps lower it and the roll goes on: random goals over SO(3), seeds 3101-3112 and 3201-3212,
+    // through the stack: 24 of 24 reached (2 of 24 before: the rolls stopped at the bound, the z steps at
+    // 3-4's grip floor). Its 3-4 lowering stays within 4 mm of the grasp's height (z_min_below_grasp).
+    g.z_sag_current = 0.3;
+    g.finger_roll_end_short = true;
+    g.z_min_below_grasp = 0.004;
   }
   // The truck's placement by a controlled slip down 3-4's pads runs away at the tracker's latency (three
   // frames) and drops it before the first action; pinched where 3-4 hold it, it is grasped.

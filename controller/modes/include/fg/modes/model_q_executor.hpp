@@ -219,6 +219,11 @@ struct GaitConfig {
   // out (`--suite random --random-steps 12 --seed 3`, sequences 26 and 87). The acceptance suite's z
   // steps go 8-10.5 mm down.
   double z_min_below_settle = 0.011;
+  // No z step goes lower than this below the height the grasp left the object at (0: no such bound).
+  // The sphere's 3-4 lowering stops at its grip floor about 3 mm down; with its physics varied
+  // (mode_characterize --randomise, --sequence roll:-90,z:-5x3, seeds 1-6) the first step went 4.4-5.6
+  // mm down and the second, from there, dropped it in 3 of 6 runs.
+  double z_min_below_grasp = 0.0;
   double servo_min_below_contact = 0.10;  // s never goes below contact - this (grip kept)
   // Geometry (hand frame), m.
   // The pads sit lower under a light pinch (the distal links curl less): one axle height per pinch.
@@ -298,6 +303,29 @@ struct GaitConfig {
   // the object back: at 0.45 the sphere's -90 deg rolls from the grasp ended at +34 to -16 deg (seeds
   // 1-6), at 2.5 five of six reached -90 (mode_characterize --object sphere --sequence roll:-90).
   double finger_roll_release_speed = 0.0;
+  // A finger roll that reaches the creep bounds above (up or sideways) after its first stroke ends
+  // there, short, instead of failing: the step reports what it got, and the controller's recovery
+  // lowers the object (z_sag_current) or moves it back in y and plans the rest (a roll that can make no
+  // progress that way is stopped by the controller's no-progress count). Failed there, 4 of
+  // 12 random sphere goals stopped (seeds 3103, 3105, 3108, 3111, through the stack); ended short, with
+  // the z steps below, all 12 were reached, and 12 of 12 more (seeds 3201-3212; 0 of 12 before).
+  bool finger_roll_end_short = false;
+  // A z step down of an object that 1-2 alone hold and that its own weight lowers through their
+  // loosened pinch (the sphere, which creeps up the pads; 3-4's slip-controlled lowering stops at their
+  // grip floor, about 3 mm down): 1-2 loosen to z_sag_current until the centre of mass is at the target,
+  // the pair has opened z_sag_open or z_sag_s has passed, and pinch again at z_sag_hold_current;
+  // repeated while it goes down (0.3 mm a cycle at least, z_sag_cycles at most). Never below z_sag_floor
+  // above the height the grasp left it at: after a roll that had not crept (-90 deg from the grasp) the
+  // second loosening dropped 2 of 8 spheres with their physics varied, from 3.7 mm below it. A step that
+  // starts at that floor or below it, or with 3-4 holding the object (after a y or z step: 1-2's pinch
+  // first lifted it 2.1 mm), lowers by 3-4 as for the other objects. 0: off.
+  double z_sag_current = 0.0;
+  double z_sag_hold_current = 0.78;
+  double z_sag_s = 0.5;
+  double z_sag_open = 0.25;       // rad
+  double z_sag_tol = 0.0005;      // m
+  double z_sag_floor = 0.001;     // m above the grasp's height
+  int z_sag_cycles = 12;
   // A roll cycle whose take (3-4 closing and squaring the cube, 1-2 still pinching) has already turned
   // it, the cycle's way, further than landing_band (only a push leaves a cube that far off a square) and
   // to within this of the cycle's target swings no more: 1-2 pinch it afresh where 3-4 hold it and 3-4
@@ -464,6 +492,7 @@ class ModelQExecutor : public ModeExecutor {
   void learn_swing_gain(double turned, const char* what);  // from a swing's turn (swing_asked_ known)
   void plan_palm_rezero();
   bool plan_next_finger_roll();
+  bool plan_next_sag();
   bool plan_roll_correction(double rem);
   bool plan_square_in_hold();
   static constexpr int kSquaredInHold = 77;  // a roll job's stage once squared in 3-4's hold
@@ -570,6 +599,9 @@ class ModelQExecutor : public ModeExecutor {
   int64_t regrasps_ = 0;
   int64_t swings_ = 0;
   int64_t floor_stops_ = 0;
+  double grasp_com_z_ = std::numeric_limits<double>::quiet_NaN();  // where the grasp left the object
+  double sag_last_z_ = 0.0;                                          // z at the last sag cycle's start
+  bool z_by_sag_ = false;                                            // this z step lowers by loosening 1-2
   int64_t floor_stops_at_start_ = 0;  // floor_stops_ when the running job began
   InputRejects rejects_;
   std::function<void(const std::string&)> trace_;
