@@ -34,7 +34,7 @@ Running
                        hw_driver/config/model_q_sim.json without)
   --gait FILE          JSON of gait parameters for the controller's mode library (keys: GaitConfig
                        fields, controller/modes/include/fg/modes/model_q_executor.hpp)
-  --out DIR            output folder (default runs/<date>-<object>)
+  --out DIR            output folder (default runs/<date>-<object>, -2, -3, ... if taken)
   --lcm-url URL        LCM bus (default: $LCM_DEFAULT_URL or udpm ttl=0 on this host)
   --duration S         stop after S seconds of wall time (default: until the task ends, 600 s cap)
   --no-build           skip the dependency check and build
@@ -95,9 +95,12 @@ fi
 if [ "$do_build" -eq 1 ]; then "$root/scripts/build.sh"; fi
 "$root/scripts/net_setup.sh" || true
 
-[ -n "$out" ] || out="$root/runs/$(date -u +%Y%m%d-%H%M%S)-$object"
-mkdir -p "$out"
-out="$(cd "$out" && pwd)"
+if [ -n "$out" ]; then
+  mkdir -p "$out"
+  out="$(cd "$out" && pwd)"
+else
+  out="$("$root/scripts/new_run_dir.sh" "$root/runs" "$object")" || exit 1
+fi
 # The results of an earlier run into the same folder go: score_run reads the controller's result and the
 # launcher's record in the summary beside the log, and must not find a stale one.
 rm -f "$out/summary.json" "$out/controller_result.json"

@@ -36,5 +36,9 @@ add_test(NAME common.launch_rejects_a_missing_gait_file COMMAND ${FG_SOURCE_DIR}
 set_tests_properties(common.launch_rejects_a_missing_gait_file PROPERTIES LABELS common
                      PASS_REGULAR_EXPRESSION "launch.sh: --gait: no such file 'no_such_gait.json'")
 
+add_test(NAME common.runs_started_together_get_folders_of_their_own
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_new_run_dir.sh ${FG_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/new_run_dir)
+set_tests_properties(common.runs_started_together_get_folders_of_their_own PROPERTIES LABELS common TIMEOUT 30)
+
 add_test(NAME common.logger_records_and_logplayer_replays COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_log_replay.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(common.logger_records_and_logplayer_replays PROPERTIES LABELS common TIMEOUT 60)
