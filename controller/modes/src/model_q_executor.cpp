@@ -1336,10 +1336,13 @@ bool ModelQExecutor::plan_next_finger_roll() {
   return true;
 }
 
+double ModelQExecutor::sag_floor() const {
+  return std::isfinite(grasp_com_z_) ? grasp_com_z_ + cfg_.z_sag_floor : -std::numeric_limits<double>::infinity();
+}
+
 bool ModelQExecutor::plan_next_sag() {
   // z down by 1-2 loosening (z_sag_current): one cycle per call, the object in 1-2's pinch throughout.
-  double target = start_com_.z() + action_.magnitude;
-  if (std::isfinite(grasp_com_z_)) target = std::max(target, grasp_com_z_ + cfg_.z_sag_floor);
+  const double target = std::max(start_com_.z() + action_.magnitude, sag_floor());
   if (!have_pose()) return false;
   const double z = com().z();
   if (stage_ > 0 && trace_) trace(fmt("z sag %d: %.1f mm above the target", stage_, 1e3 * (z - target)));
@@ -1620,9 +1623,7 @@ bool ModelQExecutor::plan_next() {
         // Held by 1-2 (as a roll or a yaw leaves it), through their loosened pinch down to the sag floor;
         // held by 3-4 (a translation's hold), or from that floor, by 3-4's slip-controlled lowering below.
         if (stage_ == 0) {
-          z_by_sag_ = plan_grasp_ == GraspState::kPair &&
-                      (!have_pose() || !std::isfinite(grasp_com_z_) ||
-                       com().z() - (grasp_com_z_ + cfg_.z_sag_floor) > cfg_.z_sag_tol);
+          z_by_sag_ = plan_grasp_ == GraspState::kPair && have_pose() && com().z() - sag_floor() > cfg_.z_sag_tol;
         }
         if (z_by_sag_) return plan_next_sag();
       }

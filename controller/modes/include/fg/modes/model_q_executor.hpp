@@ -27,6 +27,7 @@
 
 #include <deque>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -493,6 +494,7 @@ class ModelQExecutor : public ModeExecutor {
   void plan_palm_rezero();
   bool plan_next_finger_roll();
   bool plan_next_sag();
+  double sag_floor() const;  // lowest centre-of-mass height a sag goes to (-inf before a grasp)
   bool plan_roll_correction(double rem);
   bool plan_square_in_hold();
   static constexpr int kSquaredInHold = 77;  // a roll job's stage once squared in 3-4's hold
